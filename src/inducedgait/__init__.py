@@ -1,0 +1,21 @@
+"""inducedgait: what each muscle, gravity and motion itself does to the body during walking.
+
+Induced accelerations, joint and ground reaction forces and segment powers of a planar
+foot–shank–thigh–HAT chain from measured sagittal-plane data, after Hof & Otten (2005).
+"""
+
+from .errors import InducedGaitError, InputError, ModelError, SolveError
+from .model import Model, Segment, one_leg_model, winter_segments
+
+__all__ = [
+    "InducedGaitError",
+    "InputError",
+    "Model",
+    "ModelError",
+    "Segment",
+    "SolveError",
+    "one_leg_model",
+    "winter_segments",
+]
+
+__version__ = "0.1.0"
