@@ -1,0 +1,273 @@
+"""The induced-acceleration engine against an independent generalized-coordinate formulation.
+
+``tests/oracle.py`` derives the same chain's forward dynamics with ``sympy.physics.mechanics``
+(Kane's method: mass matrix and forcing in generalized coordinates, floating base in swing,
+hinged to the ground at the centre of pressure in stance). Every source of the engine is one
+forward-dynamics problem of the oracle: gravity alone (q̇ = 0), velocity alone (g = 0), one joint
+moment alone (q̇ = 0, g = 0).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+
+from inducedgait.equations import assemble_system, constraints
+from inducedgait.induced import Induced, induced_accelerations, solve, source_loads
+from inducedgait.model import Model, one_leg_model
+from inducedgait.power import segment_power
+
+from .oracle import SEGMENTS, Chain, forward_dynamics, random_chain, random_state
+
+GRAVITY = 9.81
+seeds = st.integers(0, 2**32 - 1)
+
+
+def model_of(chain):
+    return one_leg_model(
+        {
+            name: (chain.mass[name], chain.com[name], chain.inertia[name], chain.com_offset[name])
+            for name in SEGMENTS
+        },
+        gravity=GRAVITY,
+    )
+
+
+@dataclass(frozen=True)
+class Case:
+    """A random chain, state and moments; the engine's inputs and result, the oracle's."""
+
+    model: Model
+    chain: Chain
+    full: dict
+    oracle: dict
+    result: Induced
+    inputs: tuple
+
+
+def case(seed, base) -> Case:
+    """One random case (see Case)."""
+    rng = np.random.default_rng(seed)
+    chain = random_chain(rng)
+    q, qdot, pin = random_state(rng, base)
+    moments = rng.uniform(-150.0, 150.0, size=3)
+    full = forward_dynamics(chain, base, q, qdot, moments=moments, gravity=GRAVITY, pin=pin)
+    oracle = {
+        "gravity": forward_dynamics(chain, base, q, 0 * qdot, gravity=GRAVITY, pin=pin),
+        "velocity": forward_dynamics(chain, base, q, qdot, gravity=0.0, pin=pin),
+        "total": full,
+    }
+    for j, joint in enumerate(("ankle", "knee", "hip")):
+        alone = np.zeros(3)
+        alone[j] = moments[j]
+        oracle[joint] = forward_dynamics(
+            chain, base, q, 0 * qdot, moments=alone, gravity=0.0, pin=pin
+        )
+    points = full["points"]
+    joints = np.array([[points["ankle"], points["knee"], points["hip"]]])
+    cop = np.array([[[pin[2], pin[3]]]]) if base == "pinned" else points["ankle"][None, None]
+    model = model_of(chain)
+    inputs = (
+        full["com"][None],
+        full["omega"][None],
+        joints,
+        cop,
+        np.array([[base == "pinned"]]),
+        moments[None],
+    )
+    return Case(model, chain, full, oracle, induced_accelerations(model, *inputs), inputs)
+
+
+def assert_close(actual, expected):
+    # ≤ 1e-8 relative to the largest value of that source (the issue's bound); the oracle and
+    # the engine each solve a well-conditioned system in double precision. A source that induces
+    # (next to) nothing, like gravity's joint forces in free fall, is held to 1e-8 absolute
+    # (of 1 m/s², 1 rad/s², 1 N); round-off there is ~1e-13.
+    scale = max(np.max(np.abs(expected)), 1.0)
+    assert_allclose(actual, expected, rtol=1e-8, atol=1e-8 * scale)
+
+
+@pytest.mark.parametrize("base", ["floating", "pinned"])
+@given(seed=seeds)
+def test_every_source_matches_generalized_coordinate_forward_dynamics(base, seed):
+    example = case(seed, base)
+    for i, source in enumerate(example.result.sources):
+        assert_close(example.result.acceleration[0, i], example.oracle[source]["com_acceleration"])
+        assert_close(example.result.angular_acceleration[0, i], example.oracle[source]["alpha"])
+        # Ground reaction: the oracle's pin force (a constraint force of Kane's method).
+        assert_close(example.result.force[0, i, 3], example.oracle[source]["pin_force"])
+
+
+@pytest.mark.parametrize("base", ["floating", "pinned"])
+@given(seed=seeds)
+def test_joint_forces_balance_the_oracle_accelerations_of_the_segments_above(base, seed):
+    example = case(seed, base)
+    for i, source in enumerate(example.result.sources):
+        g = np.array([0.0, -GRAVITY if source in ("gravity", "total") else 0.0])
+        a = example.oracle[source]["com_acceleration"]
+        mass = np.array([example.chain.mass[name] for name in SEGMENTS])
+        # Newton for the HAT, then thigh, then shank: the force each distal segment exerts.
+        hip = mass[3] * (a[3] - g)
+        knee = mass[2] * (a[2] - g) + hip
+        ankle = mass[1] * (a[1] - g) + knee
+        scale = max(np.abs([hip, knee, ankle]).max(), 1.0)  # as in assert_close
+        assert_allclose(
+            example.result.force[0, i, :3], [ankle, knee, hip], rtol=1e-8, atol=1e-8 * scale
+        )
+
+
+@pytest.mark.parametrize("base", ["floating", "pinned"])
+@given(seed=seeds)
+def test_the_sources_add_up_to_the_solution_for_all_of_them_at_once(base, seed):
+    example = case(seed, base)
+    com, omega, joints, cop, active, moments = example.inputs
+    constraint = constraints(example.model, com, joints, cop, active)
+    _, load, gamma = source_loads(example.model, constraint, omega, moments)
+    # One right-hand side with every source in it, solved by the dense system.
+    A, c = assemble_system(
+        example.model,
+        constraint,
+        load[:, :, :-1].sum(axis=2, keepdims=True),
+        gamma[:, :, :-1].sum(axis=2, keepdims=True),
+    )
+    x = np.linalg.solve(A, c)[0, :, 0]
+    # Linearity: the sum of the separately solved sources equals the joint solution, to the
+    # round-off of a dense LU solve (A's condition number ~1e4); so does the engine's total.
+    assert_allclose(example.result.acceleration[0, -1].ravel(), x[8:16], rtol=1e-9, atol=1e-9)
+    parts = example.result.acceleration[0, :-1].sum(axis=0)
+    assert_allclose(parts.ravel(), x[8:16], rtol=1e-9, atol=1e-9)
+    assert_allclose(
+        example.result.angular_acceleration[0, :-1].sum(axis=0), x[16:], rtol=1e-9, atol=1e-9
+    )
+    assert_allclose(example.result.force[0, :-1].sum(axis=0).ravel(), x[:8], rtol=1e-9, atol=1e-7)
+
+
+def random_frames(rng, n_frames):
+    chain = random_chain(rng)
+    model = model_of(chain)
+    com, omega, joints, cop, active, moments = [], [], [], [], [], []
+    for _ in range(n_frames):
+        base = "pinned" if rng.random() < 0.5 else "floating"
+        q, qdot, pin = random_state(rng, base)
+        state = forward_dynamics(chain, base, q, qdot, pin=pin)
+        points = state["points"]
+        com.append(state["com"])
+        omega.append(state["omega"])
+        joints.append([points["ankle"], points["knee"], points["hip"]])
+        cop.append([[pin[2], pin[3]] if pin else [np.nan, np.nan]])
+        active.append([pin is not None])
+        moments.append(rng.uniform(-150, 150, 3))
+    cop = np.nan_to_num(np.array(cop), nan=0.3)
+    return (
+        model,
+        *(np.array(v) for v in (com, omega, joints)),
+        cop,
+        np.array(active),
+        np.array(moments),
+    )
+
+
+@given(seed=seeds)
+def test_batched_frames_equal_a_loop_over_single_frames_and_the_dense_system(seed):
+    rng = np.random.default_rng(seed)
+    model, com, omega, joints, cop, active, moments = random_frames(rng, 6)
+    batched = induced_accelerations(model, com, omega, joints, cop, active, moments)
+    for f in range(6):
+        single = induced_accelerations(
+            model,
+            com[f : f + 1],
+            omega[f : f + 1],
+            joints[f : f + 1],
+            cop[f : f + 1],
+            active[f : f + 1],
+            moments[f : f + 1],
+        )
+        # Same arithmetic in the same order: equal to round-off.
+        assert_allclose(batched.acceleration[f], single.acceleration[0], rtol=1e-12, atol=1e-12)
+        assert_allclose(batched.force[f], single.force[0], rtol=1e-12, atol=1e-10)
+    constraint = constraints(model, com, joints, cop, active)
+    _, load, gamma = source_loads(model, constraint, omega, moments)
+    A, c = assemble_system(model, constraint, load, gamma)
+    x = np.linalg.solve(A, c)
+    acceleration, alpha, force = solve(model, constraint, load, gamma)
+    # Two factorisations of the same system (LU of A vs Cholesky of its Schur complement);
+    # A's condition number is ~1e4 here, hence 1e-9 (1e-7 N on forces of ~1e3 N).
+    assert_allclose(
+        acceleration.transpose(3, 0, 1, 2).reshape(6, 8, -1), x[:, 8:16], rtol=1e-9, atol=1e-9
+    )
+    assert_allclose(alpha.transpose(2, 0, 1), x[:, 16:], rtol=1e-9, atol=1e-9)
+    assert_allclose(force.transpose(3, 0, 1, 2).reshape(6, 8, -1), x[:, :8], rtol=1e-9, atol=1e-7)
+
+
+def test_inactive_contact_rows_give_zero_ground_force_and_a_free_fall():
+    rng = np.random.default_rng(7)
+    model, com, omega, joints, cop, _, _ = random_frames(rng, 4)
+    result = induced_accelerations(model, com, 0 * omega, joints, cop, np.zeros((4, 1), bool))
+    assert_allclose(result.force[:, :, 3], 0.0, atol=0)
+    gravity = result.sources.index("gravity")
+    assert_allclose(
+        result.acceleration[:, gravity], np.broadcast_to([0.0, -GRAVITY], (4, 4, 2)), atol=1e-12
+    )
+    assert_allclose(result.angular_acceleration[:, gravity], 0.0, atol=1e-12)
+
+
+@given(seed=seeds)
+def test_stance_momentum_balance_every_source(seed):
+    example = case(seed, "pinned")
+    mass = np.array([example.chain.mass[name] for name in SEGMENTS])
+    for i, source in enumerate(example.result.sources):
+        g = np.array([0.0, -GRAVITY if source in ("gravity", "total") else 0.0])
+        momentum_rate = (mass[:, None] * (example.result.acceleration[0, i] - g)).sum(axis=0)
+        # Σ m (a − g) = GRF: round-off of sums of ~1e3 N.
+        assert_allclose(example.result.force[0, i, 3], momentum_rate, rtol=1e-10, atol=1e-8)
+
+
+@given(seed=seeds, shift=st.tuples(st.floats(-3, 3), st.floats(-3, 3)))
+def test_translating_every_point_and_the_cop_changes_nothing(seed, shift):
+    rng = np.random.default_rng(seed)
+    model, com, omega, joints, cop, active, moments = random_frames(rng, 3)
+    a = induced_accelerations(model, com, omega, joints, cop, active, moments)
+    b = induced_accelerations(
+        model, com + shift, omega, joints + shift, cop + shift, active, moments
+    )
+    # Levers are differences of coordinates up to ~4 m: round-off ~1e-15 relative of that.
+    assert_allclose(b.acceleration, a.acceleration, rtol=1e-9, atol=1e-9)
+    assert_allclose(b.angular_acceleration, a.angular_acceleration, rtol=1e-9, atol=1e-9)
+    assert_allclose(b.force, a.force, rtol=1e-9, atol=1e-7)
+
+
+@given(seed=seeds)
+def test_power_identity_for_a_chain_pivoting_about_the_cop(seed):
+    """Σ segment power of a joint-moment source = M (ω_distal − ω_proximal); gravity's = Σ m g·v;
+    the velocity source's = 0: constraint forces do no work when the motion is consistent."""
+    example = case(seed, "pinned")
+    mass = np.array([example.chain.mass[name] for name in SEGMENTS])
+    inertia = np.array([example.chain.inertia[name] for name in SEGMENTS])
+    p_linear, p_angular = segment_power(
+        mass,
+        inertia,
+        example.result.acceleration,
+        example.result.angular_acceleration,
+        example.full["com_velocity"][None],
+        example.full["omega"][None],
+    )
+    total = (p_linear + p_angular)[0].sum(axis=-1)
+    omega = example.full["omega"]
+    expected = {
+        "gravity": float(np.sum(mass * -GRAVITY * example.full["com_velocity"][:, 1])),
+        "velocity": 0.0,
+    }
+    # (proximal, distal) segment indices of ankle, knee, hip in SEGMENTS order.
+    moments = example.inputs[-1][0]
+    for j, (joint, (p, d)) in enumerate(
+        zip(("ankle", "knee", "hip"), ((1, 0), (2, 1), (3, 2)), strict=True)
+    ):
+        expected[joint] = moments[j] * (omega[d] - omega[p])
+    for source, value in expected.items():
+        i = example.result.sources.index(source)
+        scale = max(np.abs(p_linear[0, i]).max(), np.abs(p_angular[0, i]).max(), 1.0)
+        # The issue's bound: 1e-8 relative to the segment powers that are summed.
+        assert_allclose(total[i], value, rtol=1e-8, atol=1e-8 * scale)
