@@ -1,0 +1,206 @@
+"""Filtering, differentiation, and segment angles, CoMs and velocities from measured points.
+
+Scheme (documented once, used everywhere):
+
+* **Filter**: a 2nd-order Butterworth low-pass run forwards and backwards
+  (:func:`scipy.signal.filtfilt`), i.e. a 4th-order zero-lag filter. The double pass squares the
+  magnitude response, so the design cutoff is raised (by ``1 / (sqrt(2) - 1) ** (1 / 4)`` ≈ 1.247,
+  Winter 2009 §3.4.4, applied to the pre-warped frequency of the digital filter) for the result
+  to be exactly −3 dB at the requested cutoff. Before filtering, the straight line through the
+  first and last sample is taken out (and put back after), and the ends are padded by odd
+  reflection over up to three periods of the cutoff: the signal enters the filter at zero with
+  continuous slope, so no start-up transient reaches the data and straight lines pass unchanged.
+* **Differentiate**: an interpolating quintic spline through the samples (not-a-knot ends,
+  :func:`scipy.interpolate.make_interp_spline`; cubic for fewer than six frames), differentiated
+  analytically. Its error is O(h⁴) or better at every frame, ends included — finite differences
+  applied twice would be only O(h) next to the ends — and it handles non-uniform sampling.
+* **Segments**: points are filtered first; angles, CoMs and their derivatives follow from the
+  filtered points, frame by frame, so a segment whose measured length varies keeps it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import interpolate, signal
+
+from .model import Model
+
+__all__ = ["SegmentKinematics", "differentiate", "lowpass", "segment_kinematics"]
+
+_DOUBLE_PASS_CORRECTION = (math.sqrt(2.0) - 1.0) ** 0.25
+
+
+def lowpass(values: np.ndarray, rate: float, cutoff: float) -> np.ndarray:
+    """Zero-lag 4th-order Butterworth low-pass along the first axis.
+
+    Parameters
+    ----------
+    values : ndarray, shape (n_frames, ...)
+        Uniformly sampled signal, finite, n_frames >= 4. Units: any (say u).
+    rate : float
+        Sampling rate. Units: Hz.
+    cutoff : float
+        −3 dB frequency of the whole (double-pass) filter, below ``0.4 * rate``. Units: Hz.
+
+    Returns
+    -------
+    ndarray, same shape as ``values``
+        The filtered signal. Units: u.
+
+    Examples
+    --------
+    >>> t = np.arange(200) / 100.0
+    >>> slow = np.sin(2 * np.pi * 1.0 * t)
+    >>> filtered = lowpass(slow + 0.1 * np.sin(2 * np.pi * 40.0 * t), 100.0, 6.0)
+    >>> bool(np.max(np.abs(filtered - slow)[20:-20]) < 0.01)
+    True
+    """
+    warped = math.tan(math.pi * cutoff / rate) / _DOUBLE_PASS_CORRECTION
+    b, a = signal.butter(2, 2 * math.atan(warped) / math.pi)
+    n_frames = values.shape[0]
+    ramp = np.linspace(0.0, 1.0, n_frames).reshape((-1,) + (1,) * (values.ndim - 1))
+    line = values[:1] + ramp * (values[-1:] - values[:1])
+    padlen = min(n_frames - 1, 3 * math.ceil(rate / cutoff))
+    filtered = signal.filtfilt(b, a, values - line, axis=0, padtype="odd", padlen=padlen)
+    return filtered + line
+
+
+def differentiate(values: np.ndarray, time: np.ndarray, order: int = 1) -> np.ndarray:
+    """Time derivative along the first axis, by an interpolating quintic spline.
+
+    Parameters
+    ----------
+    values : ndarray, shape (n_frames, ...)
+        Signal, finite, n_frames >= 4. Units: any (say u).
+    time : ndarray, shape (n_frames,)
+        Strictly increasing sample times. Units: s.
+    order : int, default 1
+        1 for the first derivative, 2 for the second.
+
+    Returns
+    -------
+    ndarray, same shape as ``values``
+        The derivative. Units: u/s (u/s² for ``order=2``).
+
+    Examples
+    --------
+    >>> t = np.array([0.0, 0.1, 0.25, 0.3, 0.4])
+    >>> (differentiate(t**3, t).round(12) + 0.0).tolist()  # exact for a cubic, ends included
+    [0.0, 0.03, 0.1875, 0.27, 0.48]
+    """
+    degree = 5 if time.shape[0] >= 6 else 3
+    spline = interpolate.make_interp_spline(time, values, k=degree, axis=0)
+    return spline.derivative(order)(time)
+
+
+@dataclass(frozen=True)
+class SegmentKinematics:
+    """Positions, angles and their derivatives for every segment of a model.
+
+    Parameters
+    ----------
+    time : ndarray, shape (n_frames,)
+        Units: s.
+    points : dict of str to ndarray
+        The (filtered) points, each shape (n_frames, 2). Units: m.
+    com, com_velocity, com_acceleration : ndarray, shape (n_frames, n_segments, 2)
+        Centre of mass position, velocity and acceleration. Units: m, m/s, m/s².
+    angle, omega, alpha : ndarray, shape (n_frames, n_segments)
+        Angle of the proximal → distal line from +x (unwrapped), angular velocity and angular
+        acceleration. Units: rad, rad/s, rad/s², + counter-clockwise.
+    joint_position : ndarray, shape (n_frames, n_joints, 2)
+        Joint centres in ``model.joints`` order. Units: m.
+
+    Examples
+    --------
+    >>> sorted(SegmentKinematics.__dataclass_fields__)[:3]
+    ['alpha', 'angle', 'com']
+    """
+
+    time: np.ndarray
+    points: dict[str, np.ndarray]
+    com: np.ndarray
+    com_velocity: np.ndarray
+    com_acceleration: np.ndarray
+    angle: np.ndarray
+    omega: np.ndarray
+    alpha: np.ndarray
+    joint_position: np.ndarray
+
+
+def segment_kinematics(
+    model: Model,
+    time: np.ndarray,
+    points: Mapping[str, np.ndarray],
+    cutoff: float | None = 6.0,
+) -> SegmentKinematics:
+    """Segment kinematics from measured points (module docstring: filter, then differentiate).
+
+    Parameters
+    ----------
+    model : Model
+        Names the points of each segment and joint.
+    time : ndarray, shape (n_frames,)
+        Strictly increasing; uniform when ``cutoff`` is given. Units: s.
+    points : mapping of str to ndarray
+        Every point of ``model.points``, each shape (n_frames, 2), finite. Units: m.
+    cutoff : float or None, default 6.0
+        Low-pass cutoff; ``None`` uses the points as given. Units: Hz.
+
+    Returns
+    -------
+    SegmentKinematics
+        Filtered points, CoMs, angles and their first and second derivatives.
+
+    Examples
+    --------
+    >>> from inducedgait.model import WINTER_2009, one_leg_model, winter_segments
+    >>> model = one_leg_model(winter_segments(70.0, dict.fromkeys(WINTER_2009, 0.4)))
+    >>> t = np.linspace(0.0, 1.0, 101)
+    >>> spin = np.stack([np.cos(t), np.sin(t)], axis=1)  # the foot turns at 1 rad/s
+    >>> points = {"ankle": np.zeros((101, 2)), "mtp": 0.2 * spin, "knee": [0, 0.4] + 0 * spin,
+    ...           "hip": [0, 0.8] + 0 * spin, "shoulder": [0, 1.3] + 0 * spin}
+    >>> kinematics = segment_kinematics(model, t, points, cutoff=None)
+    >>> kinematics.omega[:, 0].round(3).min(), kinematics.omega[:, 0].round(3).max()
+    (np.float64(1.0), np.float64(1.0))
+    """
+    if cutoff is None:
+        filtered = {name: np.asarray(points[name], dtype=float) for name in model.points}
+    else:
+        rate = (time.shape[0] - 1) / (time[-1] - time[0])
+        stacked = np.stack([points[name] for name in model.points], axis=1)
+        smooth = lowpass(stacked, rate, cutoff)
+        filtered = {name: smooth[:, i] for i, name in enumerate(model.points)}
+    proximal = np.stack([filtered[segment.proximal] for segment in model.segments], axis=1)
+    distal = np.stack([filtered[segment.distal] for segment in model.segments], axis=1)
+    axis = distal - proximal
+    length = np.hypot(axis[..., 0], axis[..., 1])
+    unit = axis / length[..., None]
+    normal = np.stack([-unit[..., 1], unit[..., 0]], axis=-1)
+    fraction = np.array([segment.com for segment in model.segments])[:, None]
+    offset = np.array([segment.com_offset for segment in model.segments])[:, None]
+    com = proximal + fraction * axis + offset * normal
+    angle = np.unwrap(np.arctan2(axis[..., 1], axis[..., 0]), axis=0)
+    n_frames, n_segments = angle.shape
+    # One spline through every CoM coordinate and angle: velocities and accelerations at once.
+    stacked = np.concatenate([com.reshape(n_frames, -1), angle], axis=1)
+    first, second = (differentiate(stacked, time, order) for order in (1, 2))
+    com_velocity = first[:, : 2 * n_segments].reshape(com.shape)
+    com_acceleration = second[:, : 2 * n_segments].reshape(com.shape)
+    omega, alpha = first[:, 2 * n_segments :], second[:, 2 * n_segments :]
+    joint_position = np.stack([filtered[joint.point] for joint in model.joints], axis=1)
+    return SegmentKinematics(
+        time=time,
+        points=filtered,
+        com=com,
+        com_velocity=com_velocity,
+        com_acceleration=com_acceleration,
+        angle=angle,
+        omega=omega,
+        alpha=alpha,
+        joint_position=joint_position,
+    )
