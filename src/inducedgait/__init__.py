@@ -5,6 +5,9 @@ foot–shank–thigh–HAT chain from measured sagittal-plane data, after Hof & 
 """
 
 from .errors import InducedGaitError, InputError, ModelError, SolveError
+from .io import read_trial
+from .io.example import example_trial
+from .io.model_toml import read_model
 from .model import Model, Segment, one_leg_model, winter_segments
 
 __all__ = [
@@ -14,7 +17,10 @@ __all__ = [
     "ModelError",
     "Segment",
     "SolveError",
+    "example_trial",
     "one_leg_model",
+    "read_model",
+    "read_trial",
     "winter_segments",
 ]
 

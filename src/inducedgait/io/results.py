@@ -1,0 +1,212 @@
+"""Write result tables as CSV files, atomically: a failure leaves no partial file behind.
+
+Each table goes to a temporary file in the target folder (``.<name>.<random>.tmp``), is flushed
+to disk, and is renamed into place with :func:`os.replace`, which on one file system either
+happens completely or not at all. :func:`write_tables_atomic` renames only once every table of
+a set was written, so a run that fails while writing leaves the folder as it was.
+
+Floats are written in Python's shortest round-trip form (pandas' default), so reading a table
+back with :func:`pandas.read_csv` gives exactly the numbers written.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+from collections.abc import Mapping
+from pathlib import Path
+
+import pandas as pd
+
+from ..errors import InputError
+
+__all__ = ["write_csv_atomic", "write_tables_atomic"]
+
+#: Attempts at a fresh temporary name before giving up (each is 32 random bits).
+_NAME_ATTEMPTS = 100
+
+
+def write_csv_atomic(frame: pd.DataFrame, path: str | os.PathLike[str]) -> None:
+    """Write one table to a CSV file atomically.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The table; its columns are written, its index is not. Not modified.
+    path : str or path-like
+        The CSV file to write or replace. Missing parent folders are created.
+
+    Raises
+    ------
+    InputError
+        If `path` names a folder, a parent is a file rather than a folder, or the file cannot
+        be written (``file`` says which path). Nothing is left behind: no temporary file, no
+        folder that this call created.
+
+    See Also
+    --------
+    write_tables_atomic : Several tables, all or none.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import pandas as pd
+    >>> table = pd.DataFrame({"time": [0.0, 0.01], "source": "gravity", "ax": [0.1, 1 / 3]})
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     write_csv_atomic(table, Path(folder) / "power.csv")
+    ...     back = pd.read_csv(Path(folder) / "power.csv")
+    ...     files = sorted(path.name for path in Path(folder).iterdir())
+    >>> files, back["ax"].tolist() == table["ax"].tolist()
+    (['power.csv'], True)
+    """
+    name = str(path)
+    target = Path(path)
+    if not target.name or name.endswith(("/", os.sep)):
+        raise InputError("is not a file name", file=name)
+    write_tables_atomic({target.name: frame}, target.parent)
+
+
+def write_tables_atomic(
+    tables: Mapping[str, pd.DataFrame], directory: str | os.PathLike[str]
+) -> list[Path]:
+    """Write several tables as CSV files in one folder: all of them, or none.
+
+    Parameters
+    ----------
+    tables : mapping of str to pandas.DataFrame
+        File name (e.g. ``"power.csv"``, no folder part) -> table. Columns are written, the
+        index is not. Not modified.
+    directory : str or path-like
+        The folder; created (with its parents) if missing.
+
+    Returns
+    -------
+    list of Path
+        The files written, in the order of `tables`.
+
+    Raises
+    ------
+    InputError
+        If `directory` or a parent of it is a file, a target is a folder, or a file cannot be
+        written or renamed (``file`` says which path). When it is raised before the renames,
+        nothing is left behind: no temporary file, no new file, no folder this call created.
+    ValueError
+        If a table name is not a plain file name.
+    TypeError
+        If a table is not a DataFrame.
+
+    Notes
+    -----
+    Every table is written to a temporary file first; only then are they renamed into place,
+    one by one. A rename within one folder fails only if the file system does (the temporary
+    files are already there), so the set is all-or-none for every failure while writing;
+    should a rename fail, the tables renamed before it stay in place and the rest are removed.
+    Existing files of other names in the folder are left alone; those of the same names are
+    replaced.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import pandas as pd
+    >>> tables = {"reactions.csv": pd.DataFrame({"time": [0.0], "fx": [1.5]}),
+    ...           "power.csv": pd.DataFrame({"time": [0.0], "p_linear": [-2.0]})}
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     paths = write_tables_atomic(tables, Path(folder) / "out")
+    ...     names = sorted(path.name for path in (Path(folder) / "out").iterdir())
+    >>> [path.name for path in paths], names
+    (['reactions.csv', 'power.csv'], ['power.csv', 'reactions.csv'])
+    """
+    directory = Path(directory)
+    targets = [directory / _file_name(name) for name in tables]
+    frames = list(tables.values())
+    for name, frame in zip(tables, frames, strict=True):
+        if not isinstance(frame, pd.DataFrame):
+            raise TypeError(f"table {name!r} is {type(frame).__name__}, not a DataFrame")
+    for target in targets:
+        if target.is_dir():
+            raise InputError("is a folder, cannot write a table there", file=str(target))
+    created = _make_directory(directory)
+    temporaries: list[Path] = []
+    renamed = 0
+    current = directory
+    try:
+        for frame, current in zip(frames, targets, strict=True):
+            temporaries.append(_write_temporary(frame, current))
+        for temporary, current in zip(temporaries, targets, strict=True):
+            os.replace(temporary, current)
+            renamed += 1
+    except BaseException as err:
+        for temporary in temporaries[renamed:]:
+            temporary.unlink(missing_ok=True)
+        _remove_folders(created)
+        if isinstance(err, OSError):
+            raise InputError(f"cannot write: {err.strerror or err}", file=str(current)) from err
+        raise
+    return targets
+
+
+def _file_name(name: str) -> str:
+    """`name`, if it is a plain file name; else ValueError."""
+    separators = {"/", os.sep, os.altsep} - {None}
+    if not isinstance(name, str) or name in ("", ".", "..") or separators & set(name):
+        raise ValueError(f"table name {name!r} is not a plain file name")
+    return name
+
+
+def _make_directory(directory: Path) -> list[Path]:
+    """Create `directory` and its missing parents; return the folders created, outermost first."""
+    missing = []
+    existing = directory
+    while not existing.exists() and existing != existing.parent:
+        missing.append(existing)
+        existing = existing.parent
+    if not existing.is_dir():
+        raise InputError("exists and is not a folder", file=str(existing))
+    created: list[Path] = []
+    for folder in reversed(missing):
+        try:
+            folder.mkdir(exist_ok=True)
+        except OSError as err:
+            _remove_folders(created)
+            raise InputError(
+                f"cannot create the folder: {err.strerror or err}", file=str(folder)
+            ) from err
+        created.append(folder)
+    return created
+
+
+def _remove_folders(created: list[Path]) -> None:
+    """Remove the folders this module created, innermost first, where they are empty."""
+    for folder in reversed(created):
+        try:
+            folder.rmdir()
+        except OSError:
+            return
+
+
+def _write_temporary(frame: pd.DataFrame, target: Path) -> Path:
+    """Write `frame` to a new temporary file beside `target`, flushed to disk; return its path.
+
+    The file is created with mode 0o666 less the umask, as an ordinary file would be (a
+    :func:`tempfile.mkstemp` file is private, 0o600, and would stay so after the rename).
+    """
+    for _ in range(_NAME_ATTEMPTS):
+        temporary = target.with_name(f".{target.name}.{secrets.token_hex(4)}.tmp")
+        try:
+            descriptor = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        except FileExistsError:
+            continue
+        break
+    else:
+        raise FileExistsError(f"no free temporary name beside {target}")
+    try:
+        with open(descriptor, "w", encoding="utf-8", newline="") as handle:
+            frame.to_csv(handle, index=False, lineterminator="\n")
+            handle.flush()
+            os.fsync(handle.fileno())
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+    return temporary

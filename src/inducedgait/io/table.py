@@ -1,0 +1,346 @@
+"""Validate a trial table (DESIGN §2) and turn it into a :class:`~inducedgait.io.trial.Trial`.
+
+Every trial reader ends here: the CSV reader after parsing the file, and ``analyze()`` when it is
+given a :class:`pandas.DataFrame`. The table holds one row per frame and these columns, in SI
+units (s, m, N, N m):
+
+==========================================  ========  ========================================
+columns                                     required  what
+==========================================  ========  ========================================
+``time``                                    yes       s, strictly increasing, constant rate
+``mtp_x … shoulder_y`` (five points, x, y)  yes       m, finite
+``grf_x, grf_y``                            no        N, finite; both or neither
+``cop_x, cop_y``                            no        m, NaN allowed (no contact); both or
+                                                      neither; without GRF only with ``contact``
+``contact``                                 no        0 or 1
+``m_ankle, m_knee, m_hip``                  no        N m, finite; all three or none
+==========================================  ========  ========================================
+
+Every problem raises :class:`~inducedgait.errors.InputError` naming the source, the column and
+the frame (the 0-based row position), e.g. ``walk.csv: column knee_x, frame 212: not a finite
+number (NaN)``. Columns outside the table are ignored and named in ``Trial.notes``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+import pandas as pd
+
+from ..errors import InputError
+from .trial import POINTS, Trial
+
+__all__ = ["MIN_FRAMES", "OPTIONAL_COLUMNS", "REQUIRED_COLUMNS", "trial_from_frame"]
+
+#: Columns every trial table has (DESIGN §2).
+REQUIRED_COLUMNS: tuple[str, ...] = (
+    "time",
+    *(f"{point}_{axis}" for point in POINTS for axis in ("x", "y")),
+)
+
+#: Optional column groups: all columns of a group, or none of them.
+_GROUPS: dict[str, tuple[str, ...]] = {
+    "grf": ("grf_x", "grf_y"),
+    "cop": ("cop_x", "cop_y"),
+    "contact": ("contact",),
+    "moments": ("m_ankle", "m_knee", "m_hip"),
+}
+
+#: Every optional column, in table order.
+OPTIONAL_COLUMNS: tuple[str, ...] = tuple(name for group in _GROUPS.values() for name in group)
+
+#: Fewest frames a trial may have (a filter and central differences need a few).
+MIN_FRAMES = 4
+
+#: A sampling interval may differ from the median one by this fraction (rounded times pass,
+#: a dropped frame does not).
+_RATE_TOLERANCE = 0.1
+
+#: Plausibility limits that tell metres from millimetres or centimetres. Units: m.
+_MAX_HIP_HEIGHT = 10.0
+_MAX_SHANK_LENGTH = 3.0
+
+#: Longest list of column names quoted in a message.
+_MAX_LISTED = 30
+
+
+def trial_from_frame(frame: pd.DataFrame, *, source: str) -> Trial:
+    """Check a trial table and convert it into a :class:`Trial`.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        One row per frame, with the columns of DESIGN §2 (see the module docstring). Rows are
+        frames in order; the index is ignored. Not modified. Units: s, m, N, N m.
+    source : str
+        Where the table came from (a file name, or ``"<DataFrame>"``), for messages and
+        ``Trial.source``.
+
+    Returns
+    -------
+    Trial
+        ``points`` maps ``mtp, ankle, knee, hip, shoulder`` to float64 C-contiguous arrays of
+        shape (n_frames, 2), x forward and y up, units: m; ``grf`` (units: N) and ``cop``
+        (units: m, NaN without contact) have shape (n_frames, 2) or are None; ``contact`` is a
+        bool array of shape (n_frames,) or None; ``moments`` maps ``ankle, knee, hip`` to
+        arrays of shape (n_frames,) (units: N m, proximal on distal, + counter-clockwise) or
+        is None. ``notes`` names the ignored columns.
+
+    Raises
+    ------
+    InputError
+        If a column is missing, repeated or incomplete as a group, a value is not a number or
+        not finite, ``contact`` holds anything but 0 and 1, there are fewer than 4 frames, time
+        does not increase at a constant rate, or the coordinates look like millimetres. The
+        error's ``file`` is `source`, its ``column`` and ``frame`` (0-based row position) say
+        where.
+
+    Notes
+    -----
+    Signs and units follow DESIGN §1. The CoP may be NaN in any frame: whether each contact
+    frame has a CoP is checked later, where the contact frames are known. Frames whose
+    sampling interval differs from the median interval by more than 10 % are rejected
+    (dropped frames, mixed rates): filters and derivatives assume a constant rate.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pandas as pd
+    >>> t = np.arange(5) / 100.0
+    >>> table = pd.DataFrame({"time": t, "mtp_x": 0.25, "mtp_y": 0.03, "ankle_x": 0.1,
+    ...                       "ankle_y": 0.08, "knee_x": 0.12, "knee_y": 0.5, "hip_x": 0.1,
+    ...                       "hip_y": 0.93, "shoulder_x": 0.12, "shoulder_y": 1.5,
+    ...                       "subject": "s01"})
+    >>> trial = trial_from_frame(table, source="<DataFrame>")
+    >>> trial.points["knee"][0]
+    array([0.12, 0.5 ])
+    >>> trial.grf is None, trial.notes
+    (True, ('ignored column(s) not in the trial table: subject',))
+    >>> trial_from_frame(table.iloc[:3], source="walk.csv")
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.InputError: walk.csv: 3 frames; a trial needs at least 4
+    """
+    if not isinstance(frame, pd.DataFrame):
+        raise InputError(f"expected a pandas DataFrame, got {type(frame).__name__}", file=source)
+    names = [str(name) for name in frame.columns]
+    _check_names(names, frame, source)
+    present = {
+        group: columns
+        for group, columns in _GROUPS.items()
+        if _check_group(group, columns, names, source)
+    }
+    if "cop" in present and "grf" not in present and "contact" not in present:
+        raise InputError(
+            "cop_x, cop_y without grf_x, grf_y need a contact column "
+            "(stance is otherwise found from grf_y)",
+            file=source,
+            column="cop_x",
+        )
+    used = [*REQUIRED_COLUMNS, *(name for columns in present.values() for name in columns)]
+    by_name = dict(zip(names, frame.columns, strict=True))
+    values = {name: _numeric(frame[by_name[name]], name, source) for name in used}
+
+    n_frames = len(frame)
+    if n_frames < MIN_FRAMES:
+        raise InputError(f"{n_frames} frames; a trial needs at least {MIN_FRAMES}", file=source)
+    for name in used:
+        if name == "contact":
+            continue
+        _check_finite(values[name], name, source, allow_nan=name in _GROUPS["cop"])
+    if "contact" in present:
+        _check_contact(values["contact"], source)
+    _check_time(values["time"], source)
+    _check_metres(values, source)
+
+    ignored = [name for name in names if name not in used]
+    notes = (f"ignored column(s) not in the trial table: {_listing(ignored)}",) if ignored else ()
+    return Trial(
+        time=values["time"],
+        points={point: _pair(values, point) for point in POINTS},
+        grf=_pair(values, "grf") if "grf" in present else None,
+        cop=_pair(values, "cop") if "cop" in present else None,
+        contact=values["contact"].astype(bool) if "contact" in present else None,
+        moments=(
+            {name[2:]: values[name] for name in _GROUPS["moments"]}
+            if "moments" in present
+            else None
+        ),
+        source=source,
+        notes=notes,
+    )
+
+
+def _check_names(names: list[str], frame: pd.DataFrame, source: str) -> None:
+    """Raise on a repeated column name or a missing required column."""
+    seen: set[str] = set()
+    for name in names:
+        if name in seen:
+            raise InputError(
+                f"column name appears {names.count(name)} times", file=source, column=name
+            )
+        seen.add(name)
+    missing = [name for name in REQUIRED_COLUMNS if name not in seen]
+    if not missing:
+        return
+    hints = []
+    for name in missing:
+        similar = [other for other in names if other.strip().lower() == name and other != name]
+        if similar:
+            hints.append(f"{_listing(similar)} is not {name}: names are exact, lower case")
+    if frame.index.name in missing:
+        hints.append(f"{frame.index.name} is the DataFrame's index: use frame.reset_index()")
+    if len(names) == 1 and any(separator in names[0] for separator in ";\t|"):
+        hints.append("one column only: are the fields separated by something other than commas?")
+    has = f"the table has {_listing(names)}" if names else "the table has no columns"
+    raise InputError(
+        f"missing required column(s) {', '.join(missing)}; {has}"
+        + "".join(f"; {hint}" for hint in hints),
+        file=source,
+        column=missing[0],
+    )
+
+
+def _check_group(group: str, columns: tuple[str, ...], names: list[str], source: str) -> bool:
+    """Whether an optional column group is present; raise if it is present only in part."""
+    found = [name for name in columns if name in names]
+    if found and len(found) < len(columns):
+        lacking = [name for name in columns if name not in found]
+        raise InputError(
+            f"{', '.join(found)} without {', '.join(lacking)}: "
+            f"give all of {', '.join(columns)} or none",
+            file=source,
+            column=lacking[0],
+        )
+    return bool(found)
+
+
+def _numeric(series: pd.Series, name: str, source: str) -> np.ndarray:
+    """A column as a new float64 array; raise on the first cell that is not a real number."""
+    dtype = series.dtype
+    if pd.api.types.is_bool_dtype(dtype) and name != "contact":
+        raise InputError(
+            f"not a number ({_cell(series.iloc[0])})", file=source, column=name, frame=0
+        )
+    if pd.api.types.is_numeric_dtype(dtype) and not pd.api.types.is_complex_dtype(dtype):
+        return series.to_numpy(dtype=np.float64, na_value=np.nan, copy=True)
+    if not (pd.api.types.is_object_dtype(dtype) or pd.api.types.is_string_dtype(dtype)):
+        raise InputError(f"not a number column (dtype {dtype})", file=source, column=name)
+    converted = pd.to_numeric(series, errors="coerce")
+    bad = np.flatnonzero((converted.isna() & series.notna()).to_numpy())
+    if bad.size:
+        raise InputError(
+            f"not a number ({_cell(series.iloc[bad[0]])})",
+            file=source,
+            column=name,
+            frame=int(bad[0]),
+        )
+    if pd.api.types.is_complex_dtype(converted.dtype):
+        raise InputError("not a real number", file=source, column=name)
+    return converted.to_numpy(dtype=np.float64, na_value=np.nan, copy=True)
+
+
+def _check_finite(values: np.ndarray, name: str, source: str, *, allow_nan: bool) -> None:
+    """Raise at the first NaN (unless allowed) or infinite value of a column."""
+    bad = np.isinf(values) if allow_nan else ~np.isfinite(values)
+    if not bad.any():
+        return
+    i_frame = int(np.argmax(bad))
+    value = values[i_frame]
+    what = "NaN" if np.isnan(value) else "inf" if value > 0 else "-inf"
+    count = f"; {int(bad.sum())} of {values.size} frames" if bad.sum() > 1 else ""
+    hint = "; use NaN where the CoP is undefined" if allow_nan else ""
+    raise InputError(
+        f"not a finite number ({what}{count}){hint}", file=source, column=name, frame=i_frame
+    )
+
+
+def _check_contact(values: np.ndarray, source: str) -> None:
+    """Raise at the first contact value other than 0 and 1."""
+    bad = ~np.isin(values, (0.0, 1.0))
+    if bad.any():
+        i_frame = int(np.argmax(bad))
+        raise InputError(
+            f"must be 0 or 1, got {_number(values[i_frame])}",
+            file=source,
+            column="contact",
+            frame=i_frame,
+        )
+
+
+def _check_time(time: np.ndarray, source: str) -> None:
+    """Raise where time does not increase, or where the sampling interval changes."""
+    step = np.diff(time)
+    bad = step <= 0
+    if bad.any():
+        i_frame = int(np.argmax(bad)) + 1
+        now, before = _number(time[i_frame]), _number(time[i_frame - 1])
+        problem = f"repeats {now} s" if step[i_frame - 1] == 0 else f"{now} s after {before} s"
+        raise InputError(
+            f"time must increase strictly: {problem}", file=source, column="time", frame=i_frame
+        )
+    median = float(np.median(step))
+    uneven = np.abs(step - median) > _RATE_TOLERANCE * median
+    if uneven.any():
+        i_frame = int(np.argmax(uneven)) + 1
+        raise InputError(
+            f"sampling interval {step[i_frame - 1]:.6g} s differs from the median "
+            f"{median:.6g} s by more than {100 * _RATE_TOLERANCE:g} % (a dropped frame?); "
+            "the table must have a constant frame rate",
+            file=source,
+            column="time",
+            frame=i_frame,
+        )
+
+
+def _check_metres(values: dict[str, np.ndarray], source: str) -> None:
+    """Raise if the coordinates look like millimetres or centimetres rather than metres."""
+    expected = "the trial table must be in metres (millimetres or centimetres?)"
+    hip_height = float(np.median(values["hip_y"]))
+    if hip_height > _MAX_HIP_HEIGHT:
+        raise InputError(
+            f"median hip height is {hip_height:.6g}, expected about 1 m; {expected}",
+            file=source,
+            column="hip_y",
+        )
+    shank = np.hypot(values["knee_x"] - values["ankle_x"], values["knee_y"] - values["ankle_y"])
+    shank_length = float(np.median(shank))
+    if shank_length > _MAX_SHANK_LENGTH:
+        raise InputError(
+            f"median shank length (knee to ankle) is {shank_length:.6g}, expected about "
+            f"0.4 m; {expected}",
+            file=source,
+        )
+
+
+def _pair(values: dict[str, np.ndarray], prefix: str) -> np.ndarray:
+    """Stack ``<prefix>_x`` and ``<prefix>_y`` into a C-contiguous (n_frames, 2) array."""
+    return np.ascontiguousarray(np.column_stack([values[f"{prefix}_x"], values[f"{prefix}_y"]]))
+
+
+def _number(value: float) -> str:
+    """A number as a user reads it: 2 rather than 2.0, NaN rather than nan."""
+    if np.isnan(value):
+        return "NaN"
+    return f"{value:.10g}"
+
+
+def _cell(value: object) -> str:
+    """A table cell as a user reads it: ``'abc'`` for text, ``True`` for a boolean."""
+    if isinstance(value, bool | np.bool_):
+        return str(bool(value))
+    return repr(value) if isinstance(value, str) else str(value)
+
+
+def _listing(names: Iterable[str]) -> str:
+    """Column names for a message: comma-separated, odd ones quoted, long lists cut."""
+    names = list(names)
+    shown = [
+        name
+        if name and name.isprintable() and name == name.strip() and "," not in name
+        else repr(name)
+        for name in names[:_MAX_LISTED]
+    ]
+    more = f", … ({len(names) - _MAX_LISTED} more)" if len(names) > _MAX_LISTED else ""
+    return ", ".join(shown) + more
