@@ -2,6 +2,13 @@
 
 Induced accelerations, joint and ground reaction forces and segment powers of a planar
 foot–shank–thigh–HAT chain from measured sagittal-plane data, after Hof & Otten (2005).
+
+Examples
+--------
+>>> import inducedgait
+>>> result = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0)
+>>> float(result.acceleration.sel(source="gravity", segment="hat", component="y")[0]) < 0
+True
 """
 
 from .errors import InducedGaitError, InputError, ModelError, SolveError
@@ -9,6 +16,7 @@ from .io import read_trial
 from .io.example import example_trial
 from .io.model_toml import read_model
 from .model import Model, Segment, one_leg_model, winter_segments
+from .pipeline import analyze, tables
 
 __all__ = [
     "InducedGaitError",
@@ -17,10 +25,12 @@ __all__ = [
     "ModelError",
     "Segment",
     "SolveError",
+    "analyze",
     "example_trial",
     "one_leg_model",
     "read_model",
     "read_trial",
+    "tables",
     "winter_segments",
 ]
 

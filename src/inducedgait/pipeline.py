@@ -1,0 +1,440 @@
+"""``analyze()``: the one seam where the readers meet the numerical core and labels are attached.
+
+A trial (file, DataFrame or :class:`~inducedgait.io.trial.Trial`) and a model go in; an
+:class:`xarray.Dataset` comes out, holding the same numbers as the tidy CSV files of DESIGN §2
+(:func:`tables` turns one into the other).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from .errors import InputError
+from .induced import induced_accelerations
+from .io import read_trial
+from .io.model_toml import read_model
+from .io.table import trial_from_frame
+from .io.trial import Trial
+from .kinematics import segment_kinematics
+from .model import Model, one_leg_model, winter_segments
+from .power import segment_power
+
+__all__ = ["analyze", "load_trial", "resolve_model", "tables"]
+
+TrialLike = str | os.PathLike | pd.DataFrame | Trial
+ModelLike = str | os.PathLike | Model | None
+
+
+def load_trial(trial: TrialLike) -> Trial:
+    """A :class:`Trial` from a path, a DataFrame in the trial-table schema, or a Trial.
+
+    Parameters
+    ----------
+    trial : str, path, pandas.DataFrame or Trial
+        The trial table (DESIGN §2).
+
+    Returns
+    -------
+    Trial
+        In SI units, with the reader's notes.
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read or the table breaks the schema.
+
+    Examples
+    --------
+    >>> from inducedgait import example_trial
+    >>> load_trial(example_trial()).source
+    '<DataFrame>'
+    """
+    if isinstance(trial, Trial):
+        return trial
+    if isinstance(trial, pd.DataFrame):
+        return trial_from_frame(trial, source="<DataFrame>")
+    return read_trial(trial)
+
+
+def resolve_model(model: ModelLike, trial: Trial, *, body_mass: float | None = None) -> Model:
+    """The model to use: a TOML path, a Model, or Winter's table scaled to the trial.
+
+    Parameters
+    ----------
+    model : str, path, Model or None
+        A model file (DESIGN §2) or object; ``None`` needs ``body_mass``.
+    trial : Trial
+        Its mean segment lengths scale Winter's table.
+    body_mass : float, optional
+        Whole-body mass for Winter's (2009) table. Units: kg.
+
+    Returns
+    -------
+    Model
+        The body model to analyse the trial with.
+
+    Raises
+    ------
+    InputError
+        If both or neither of ``model`` and ``body_mass`` are given, or the body mass is not a
+        positive number.
+
+    Examples
+    --------
+    >>> from inducedgait import example_trial
+    >>> trial = load_trial(example_trial())
+    >>> round(resolve_model(None, trial, body_mass=70.0).segments[0].mass, 4)
+    1.015
+    """
+    if model is not None and body_mass is not None:
+        raise InputError("give a model or a body mass, not both")
+    if isinstance(model, Model):
+        return model
+    if model is not None:
+        return read_model(model)
+    if body_mass is None:
+        raise InputError("no body model: give a model file (--model) or a body mass (--body-mass)")
+    if isinstance(body_mass, bool) or not (
+        isinstance(body_mass, int | float) and math.isfinite(body_mass) and body_mass > 0
+    ):
+        raise InputError(f"body mass must be a positive number of kg, got {body_mass!r}")
+    lengths = {}
+    for name, (proximal, distal) in (
+        ("foot", ("ankle", "mtp")),
+        ("shank", ("knee", "ankle")),
+        ("thigh", ("hip", "knee")),
+        ("hat", ("hip", "shoulder")),
+    ):
+        axis = trial.points[distal] - trial.points[proximal]
+        lengths[name] = float(np.mean(np.hypot(axis[:, 0], axis[:, 1])))
+    return one_leg_model(winter_segments(float(body_mass), lengths), body_mass=float(body_mass))
+
+
+def _check_options(trial: Trial, cutoff: float | None, contact_threshold: float) -> None:
+    for name, value in (("contact threshold", contact_threshold), ("cutoff", cutoff)):
+        if value is None:
+            continue
+        if isinstance(value, bool) or not (isinstance(value, int | float) and math.isfinite(value)):
+            raise InputError(f"{name} must be a number, got {value!r}")
+    if contact_threshold < 0:
+        raise InputError(f"contact threshold must be >= 0 N, got {contact_threshold}")
+    if cutoff is None:
+        return
+    # The reader has checked that the frame rate is constant.
+    rate = 1.0 / float(np.median(np.diff(trial.time)))
+    if not 0 < cutoff < 0.4 * rate:
+        raise InputError(
+            f"cutoff must be above 0 and below 0.4 × the sampling rate ({0.4 * rate:g} Hz), "
+            f"got {cutoff:g} Hz",
+            file=trial.source,
+        )
+
+
+def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[str]]:
+    notes = []
+    if trial.contact is not None:
+        active = trial.contact.astype(bool)
+    elif trial.grf is not None:
+        active = trial.grf[:, 1] > contact_threshold
+    else:
+        active = np.zeros(trial.n_frames, dtype=bool)
+        notes.append("no force-plate or contact columns: the foot is free (swing) in every frame")
+    if active.any() and trial.cop is None:
+        frame = int(np.argmax(active))
+        raise InputError(
+            "the foot has ground contact but the table has no centre of pressure",
+            file=trial.source,
+            column="cop_x",
+            frame=frame,
+        )
+    if trial.cop is not None:
+        missing = active & ~np.isfinite(trial.cop).all(axis=1)
+        if missing.any():
+            frame = int(np.argmax(missing))
+            raise InputError(
+                "the foot has ground contact but no finite centre of pressure",
+                file=trial.source,
+                column="cop_x",
+                frame=frame,
+            )
+    return active, notes
+
+
+def analyze(
+    trial: TrialLike,
+    model: ModelLike = None,
+    *,
+    body_mass: float | None = None,
+    cutoff: float | None = 6.0,
+    contact_threshold: float = 20.0,
+) -> xr.Dataset:
+    """Induced accelerations, reaction forces and powers of every source (Hof & Otten 2005).
+
+    Parameters
+    ----------
+    trial : str, path, pandas.DataFrame or Trial
+        The trial table of DESIGN §2 (points in m, forces in N, moments in N m).
+    model : str, path or Model, optional
+        A model file (TOML, DESIGN §2) or object. Without it, ``body_mass`` scales Winter's
+        (2009) table to the trial's mean segment lengths.
+    body_mass : float, optional
+        Units: kg.
+    cutoff : float or None, default 6.0
+        Low-pass cutoff of the 4th-order zero-lag Butterworth filter applied to the points;
+        ``None`` uses them as given. Units: Hz.
+    contact_threshold : float, default 20.0
+        Vertical ground reaction force above which the foot is pinned at the centre of pressure
+        (unless the table has a ``contact`` column). Units: N.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions ``time, source, segment, joint, component``; variables ``acceleration``
+        (m/s²), ``angular_acceleration`` (rad/s²), ``reaction_force`` (N; joints and
+        ``ground``), ``power_linear`` and ``power_angular`` (W), and the kinematics used.
+        ``attrs["notes"]`` lists what the user must know.
+
+    Raises
+    ------
+    InputError
+        On a bad trial, model or option (the message names file, column and frame).
+    SolveError
+        If the equations are singular at a frame.
+
+    Notes
+    -----
+    Signs: DESIGN §1 (x forward, y up, counter-clockwise positive; joint moment of the proximal
+    on the distal segment, joint force of the distal on the proximal one).
+
+    Examples
+    --------
+    >>> from inducedgait import example_trial
+    >>> result = analyze(example_trial(), body_mass=70.0)
+    >>> result.source.values.tolist()
+    ['gravity', 'velocity', 'ankle', 'knee', 'hip', 'total']
+    >>> result.acceleration.dims
+    ('time', 'source', 'segment', 'component')
+    """
+    trial = load_trial(trial)
+    body = resolve_model(model, trial, body_mass=body_mass)
+    _check_options(trial, cutoff, contact_threshold)
+    active, notes = _contact(trial, contact_threshold)
+    kinematics = segment_kinematics(body, trial.time, trial.points, cutoff)
+    # Where the foot is free its contact point is unused; any finite point will do.
+    fallback = kinematics.points["ankle"]
+    cop = fallback if trial.cop is None else np.nan_to_num(trial.cop)
+    contact_position = np.where(active[:, None], cop, fallback)[:, None, :]
+    moments = None
+    if trial.moments is not None:
+        moments = np.stack([trial.moments[joint.name] for joint in body.joints], axis=1)
+    else:
+        notes.append(
+            "no joint-moment columns (m_ankle, m_knee, m_hip): only gravity and velocity "
+            "are sources"
+        )
+    induced = induced_accelerations(
+        body,
+        kinematics.com,
+        kinematics.omega,
+        kinematics.joint_position,
+        contact_position,
+        active[:, None],
+        moments,
+    )
+    mass = np.array([segment.mass for segment in body.segments])
+    inertia = np.array([segment.inertia for segment in body.segments])
+    p_linear, p_angular = segment_power(
+        mass,
+        inertia,
+        induced.acceleration,
+        induced.angular_acceleration,
+        kinematics.com_velocity,
+        kinematics.omega,
+    )
+    return _dataset(
+        trial,
+        body,
+        kinematics,
+        induced,
+        p_linear,
+        p_angular,
+        active,
+        contact_position[:, 0],
+        moments,
+        [*trial.notes, *notes],
+        cutoff=cutoff,
+        contact_threshold=contact_threshold,
+    )
+
+
+def _variable(dims: Sequence[str], values: np.ndarray, units: str, long_name: str) -> xr.Variable:
+    return xr.Variable(tuple(dims), values, attrs={"units": units, "long_name": long_name})
+
+
+def _dataset(
+    trial,
+    body,
+    kinematics,
+    induced,
+    p_linear,
+    p_angular,
+    active,
+    cop,
+    moments,
+    notes,
+    *,
+    cutoff,
+    contact_threshold,
+) -> xr.Dataset:
+    segments = [segment.name for segment in body.segments]
+    joints = [joint.name for joint in body.joints] + [contact.name for contact in body.contacts]
+    n_frames = trial.n_frames
+    joint_moment = np.zeros((n_frames, len(joints)))
+    if moments is not None:
+        joint_moment[:, : len(body.joints)] = moments
+    points = list(kinematics.points)
+    data = {
+        "acceleration": _variable(
+            ("time", "source", "segment", "component"),
+            induced.acceleration,
+            "m/s^2",
+            "induced CoM acceleration",
+        ),
+        "angular_acceleration": _variable(
+            ("time", "source", "segment"),
+            induced.angular_acceleration,
+            "rad/s^2",
+            "induced angular acceleration (+ counter-clockwise)",
+        ),
+        "reaction_force": _variable(
+            ("time", "source", "joint", "component"),
+            induced.force,
+            "N",
+            "induced joint force (distal on proximal) and ground reaction",
+        ),
+        "power_linear": _variable(
+            ("time", "source", "segment"), p_linear, "W", "induced linear power m a·v"
+        ),
+        "power_angular": _variable(
+            ("time", "source", "segment"), p_angular, "W", "induced angular power I alpha omega"
+        ),
+        "com": _variable(
+            ("time", "segment", "component"), kinematics.com, "m", "segment centre of mass"
+        ),
+        "com_velocity": _variable(
+            ("time", "segment", "component"), kinematics.com_velocity, "m/s", "segment CoM velocity"
+        ),
+        "com_acceleration": _variable(
+            ("time", "segment", "component"),
+            kinematics.com_acceleration,
+            "m/s^2",
+            "measured segment CoM acceleration",
+        ),
+        "angle": _variable(
+            ("time", "segment"),
+            kinematics.angle,
+            "rad",
+            "segment angle, proximal to distal point, from +x",
+        ),
+        "angular_velocity": _variable(
+            ("time", "segment"), kinematics.omega, "rad/s", "segment angular velocity"
+        ),
+        "measured_angular_acceleration": _variable(
+            ("time", "segment"), kinematics.alpha, "rad/s^2", "measured angular acceleration"
+        ),
+        "point_position": _variable(
+            ("time", "point", "component"),
+            np.stack([kinematics.points[p] for p in points], axis=1),
+            "m",
+            "measured points (filtered)",
+        ),
+        "joint_moment": _variable(
+            ("time", "joint"),
+            joint_moment,
+            "N m",
+            "joint moment, proximal on distal (ground: 0, a point contact)",
+        ),
+        "cop": _variable(
+            ("time", "component"),
+            np.where(active[:, None], cop, np.nan),
+            "m",
+            "centre of pressure where the foot has contact",
+        ),
+        "contact": _variable(("time",), active, "1", "ground contact"),
+    }
+    coords = {
+        "time": _variable(("time",), trial.time, "s", "time"),
+        "source": list(induced.sources),
+        "segment": segments,
+        "joint": joints,
+        "component": ["x", "y"],
+        "point": points,
+    }
+    attrs = {
+        "trial": trial.source,
+        "notes": list(notes),
+        "cutoff": "none" if cutoff is None else float(cutoff),
+        "contact_threshold": float(contact_threshold),
+        "gravity": float(body.gravity),
+        "masses": [segment.mass for segment in body.segments],
+        "inertias": [segment.inertia for segment in body.segments],
+    }
+    if body.body_mass is not None:
+        attrs["body_mass"] = float(body.body_mass)
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def tables(result: xr.Dataset) -> dict[str, pd.DataFrame]:
+    """The tidy CSV tables of DESIGN §2 from an :func:`analyze` result.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`analyze`.
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        ``induced_accelerations.csv`` (``time, source, segment, ax, ay, alpha``; m/s², rad/s²),
+        ``reactions.csv`` (``time, source, joint, fx, fy``; N) and ``power.csv``
+        (``time, source, segment, p_linear, p_angular``; W), one row per frame × source × item.
+
+    Examples
+    --------
+    >>> from inducedgait import example_trial
+    >>> frames = tables(analyze(example_trial(), body_mass=70.0))
+    >>> list(frames["reactions.csv"].columns)
+    ['time', 'source', 'joint', 'fx', 'fy']
+    """
+
+    def tidy(variables: dict[str, xr.DataArray], columns: list[str]) -> pd.DataFrame:
+        frame = xr.Dataset(variables).to_dataframe().reset_index()
+        return frame[columns]
+
+    x, y = {"component": "x"}, {"component": "y"}
+    acceleration = result["acceleration"]
+    force = result["reaction_force"]
+    return {
+        "induced_accelerations.csv": tidy(
+            {
+                "ax": acceleration.sel(x, drop=True),
+                "ay": acceleration.sel(y, drop=True),
+                "alpha": result["angular_acceleration"],
+            },
+            ["time", "source", "segment", "ax", "ay", "alpha"],
+        ),
+        "reactions.csv": tidy(
+            {"fx": force.sel(x, drop=True), "fy": force.sel(y, drop=True)},
+            ["time", "source", "joint", "fx", "fy"],
+        ),
+        "power.csv": tidy(
+            {"p_linear": result["power_linear"], "p_angular": result["power_angular"]},
+            ["time", "source", "segment", "p_linear", "p_angular"],
+        ),
+    }

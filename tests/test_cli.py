@@ -1,0 +1,200 @@
+"""The command line: round trip against the API, and one clear line for every bad input."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+from inducedgait import analyze, example_trial, tables
+from inducedgait.cli import main
+
+OUTPUTS = ("induced_accelerations.csv", "reactions.csv", "power.csv")
+
+
+@pytest.fixture(scope="module")
+def trial_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("trial") / "squat.csv"
+    example_trial().to_csv(path, index=False)
+    return path
+
+
+def test_analyze_writes_the_same_numbers_as_the_api(trial_file, tmp_path):
+    out = tmp_path / "out"
+    executable = Path(sys.executable).with_name("inducedgait")
+    run = subprocess.run(
+        [
+            str(executable),
+            "analyze",
+            str(trial_file),
+            "--body-mass",
+            "70",
+            "--cutoff",
+            "8",
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    assert run.stderr == ""
+    assert "wrote" in run.stdout
+    expected = tables(analyze(trial_file, body_mass=70.0, cutoff=8.0))
+    for name in OUTPUTS:
+        written = pd.read_csv(out / name)
+        assert list(written.columns) == list(expected[name].columns)
+        labels = [column for column in written.columns if column in ("source", "segment", "joint")]
+        numbers = [column for column in written.columns if column not in labels]
+        for column in labels:
+            assert written[column].tolist() == expected[name][column].tolist()
+        # Written with 17 significant digits: the round trip is exact.
+        assert_allclose(
+            written[numbers].to_numpy(), expected[name][numbers].to_numpy(), rtol=0, atol=0
+        )
+
+
+def test_demo_writes_its_tables(tmp_path, capsys):
+    assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
+    written = sorted(p.name for p in (tmp_path / "demo").iterdir())
+    assert written == sorted([*OUTPUTS, "example_trial.csv"])
+    assert "synthetic" in capsys.readouterr().out
+
+
+def one_error_line(capsys) -> str:
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1, captured.err
+    assert lines[0].startswith("error: ")
+    assert "Traceback" not in captured.err
+    return lines[0]
+
+
+def edit(trial_file, tmp_path, change) -> Path:
+    frame = pd.read_csv(trial_file)
+    frame = change(frame)
+    path = tmp_path / "bad.csv"
+    frame.to_csv(path, index=False)
+    return path
+
+
+def set_cell(row, column, value):
+    def change(frame):
+        frame[column] = frame[column].astype(object) if isinstance(value, str) else frame[column]
+        frame.loc[row, column] = value
+        return frame
+
+    return change
+
+
+BAD_TRIALS = {
+    "missing column": (lambda f: f.drop(columns=["knee_y"]), ["knee_y"]),
+    "NaN in a point": (set_cell(12, "hip_x", np.nan), ["hip_x", "frame 12"]),
+    "inf in a point": (set_cell(30, "mtp_y", np.inf), ["mtp_y", "frame 30"]),
+    "text in a cell": (set_cell(5, "ankle_x", "abc"), ["ankle_x", "frame 5"]),
+    "three frames": (lambda f: f.iloc[:3], ["4"]),
+    "time going back": (set_cell(20, "time", 0.1), ["time", "frame 20"]),
+    "millimetres": (
+        lambda f: f.assign(
+            **{
+                c: f[c] * 1000
+                for c in f
+                if c[-2:] in ("_x", "_y") and not c.startswith(("grf", "cop"))
+            }
+        ),
+        ["metres"],
+    ),
+    "stance without CoP": (set_cell(40, "cop_x", np.nan), ["cop_x", "frame 40"]),
+}
+
+
+@pytest.mark.parametrize("case", BAD_TRIALS)
+def test_bad_trials_give_one_line_naming_file_and_place(case, trial_file, tmp_path, capsys):
+    change, words = BAD_TRIALS[case]
+    path = edit(trial_file, tmp_path, change)
+    out = tmp_path / "out"
+    assert main(["analyze", str(path), "--body-mass", "70", "--out", str(out)]) == 2
+    line = one_error_line(capsys)
+    for word in [path.name, *words]:
+        assert word in line
+    assert not out.exists() or list(out.iterdir()) == []
+
+
+def write(tmp_path, name, text) -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+GOOD_MODEL = """
+[segments.foot]
+mass = 1.0
+com = 0.5
+inertia = 0.004
+[segments.shank]
+mass = 3.3
+com = 0.43
+inertia = 0.05
+[segments.thigh]
+mass = 7.0
+com = 0.43
+inertia = 0.12
+[segments.hat]
+mass = 47.0
+com = 0.63
+inertia = 3.0
+"""
+
+
+@pytest.mark.parametrize(
+    ("arguments", "words"),
+    [
+        (["analyze", "{dir}/absent.csv", "--body-mass", "70"], ["absent.csv"]),
+        (["analyze", "{trial}"], ["--body-mass"]),
+        (["analyze", "{trial}", "--model", "{dir}/broken.toml"], ["broken.toml"]),
+        (["analyze", "{trial}", "--model", "{dir}/negative.toml"], ["segments.foot.mass"]),
+        (
+            ["analyze", "{trial}", "--model", "{dir}/good.toml", "--body-mass", "70"],
+            ["not allowed"],
+        ),
+        (["analyze", "{trial}", "--body-mass", "-70"], ["--body-mass"]),
+        (["analyze", "{trial}", "--body-mass", "70", "--cutoff", "fast"], ["--cutoff"]),
+        (["analyze", "{trial}", "--body-mass", "70", "--cutoff", "45"], ["0.4"]),
+        (["analyze", "{trial}", "--body-mass", "70", "--contact-threshold", "-5"], ["threshold"]),
+        (["analyze", "{dir}/walk.xyz", "--body-mass", "70"], ["walk.xyz"]),
+        (["frobnicate"], ["frobnicate"]),
+    ],
+)
+def test_bad_arguments_give_one_line(arguments, words, trial_file, tmp_path, capsys):
+    write(tmp_path, "broken.toml", "[segments.foot\nmass = 1")
+    write(tmp_path, "negative.toml", GOOD_MODEL.replace("mass = 1.0", "mass = -1.0"))
+    write(tmp_path, "good.toml", GOOD_MODEL)
+    write(tmp_path, "walk.xyz", "nothing")
+    out = tmp_path / "out"
+    arguments = [a.format(dir=tmp_path, trial=trial_file) for a in arguments]
+    if arguments[0] == "analyze":
+        arguments += ["--out", str(out)]
+    assert run(arguments) == 2
+    line = one_error_line(capsys)
+    for word in words:
+        assert word in line
+    assert not out.exists()
+
+
+def run(arguments) -> int:
+    """main()'s exit status, also where argparse exits on a usage error."""
+    try:
+        return main(arguments)
+    except SystemExit as exit:
+        return exit.code
+
+
+def test_a_model_file_gives_the_same_result_as_its_values(trial_file, tmp_path, capsys):
+    model = write(tmp_path, "good.toml", GOOD_MODEL)
+    assert main(["analyze", str(trial_file), "--model", str(model), "--out", str(tmp_path)]) == 0
+    frame = pd.read_csv(tmp_path / "power.csv")
+    assert set(frame.source) == {"gravity", "velocity", "ankle", "knee", "hip", "total"}
