@@ -191,6 +191,13 @@ def solve(
     >>> acceleration[:, :, 0, 0].round(12).tolist()  # gravity: a free chain falls with g
     [[0.0, -9.81], [0.0, -9.81], [0.0, -9.81], [0.0, -9.81]]
     """
+    return _solve_in_place(model, constraint, load.copy(), gamma.copy())
+
+
+def _solve_in_place(
+    model: Model, constraint: Constraints, load: np.ndarray, gamma: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`solve`, overwriting ``load`` and ``gamma`` with the results (views of them)."""
     inverse_mass = 1.0 / np.array([segment.mass for segment in model.segments])
     inverse_inertia = 1.0 / np.array([segment.inertia for segment in model.segments])
     order = _elimination_order(model)
@@ -198,12 +205,13 @@ def solve(
     perp_all = np.empty_like(constraint.lever)
     np.negative(constraint.lever[:, :, 1], out=perp_all[:, :, 0])
     perp_all[:, :, 1] = constraint.lever[:, :, 0]
-    # Per constraint (in elimination order) and end: segment, sign and perp(lever).
-    ends = [
-        [
-            (int(constraint.segment[k, e]), constraint.sign[k, e], perp_all[k, e])
-            for e in range(2 if k < n_joints else 1)
-        ]
+    # Per constraint (in elimination order) and end: segment, sign and perp(lever). A joint's
+    # signs are the constants +1 (proximal) and -1 (distal), kept as numbers so that they fold
+    # into scalar factors; a contact's sign is 1 or 0 (inactive) per frame.
+    ends: list[list[tuple[int, float | np.ndarray, np.ndarray]]] = [
+        [(int(constraint.segment[k, e]), (1.0, -1.0)[e], perp_all[k, e]) for e in range(2)]
+        if k < n_joints
+        else [(int(constraint.segment[k, 0]), constraint.sign[k, 0], perp_all[k, 0])]
         for k in order
     ]
     # Schur complement S, scalar entries (i >= j) in elimination order, each of shape (n_frames,).
@@ -215,12 +223,14 @@ def solve(
                     if s != t:
                         continue
                     weight = sigma_k * sigma_l
+                    scale = weight if isinstance(weight, float) else 1.0
                     for a in range(2):
                         for b in range(2 if bl < bk else a + 1):
-                            value = (inverse_inertia[s] * perp_k[a]) * perp_l[b]
+                            value = (scale * inverse_inertia[s] * perp_k[a]) * perp_l[b]
                             if a == b:
-                                value += inverse_mass[s]
-                            value *= weight
+                                value += scale * inverse_mass[s]
+                            if not isinstance(weight, float):
+                                value *= weight
                             key = (2 * bk + a, 2 * bl + b)
                             if key in entries:
                                 entries[key] += value
@@ -232,11 +242,12 @@ def solve(
             for a in range(2):
                 entries[(2 * bk + a, 2 * bk + a)] += inactive
 
-    # Right-hand side b = gamma - C M^-1 f, computed in place in the force array: each entry is
-    # a contiguous (n_sources, n_frames) block, later overwritten by the solution F.
-    linear = load[:, :2] * inverse_mass[:, None, None, None]
-    angular = load[:, 2] * inverse_inertia[:, None, None]
-    force = gamma.copy()
+    # Right-hand side b = gamma - C M^-1 f, computed in place in gamma: each entry is a
+    # contiguous (n_sources, n_frames) block, later overwritten by the solution F. M^-1 f is
+    # computed in place in load, which then collects the accelerations.
+    linear, angular, force = load[:, :2], load[:, 2], gamma
+    linear *= inverse_mass[:, None, None, None]
+    angular *= inverse_inertia[:, None, None]
     scratch = np.empty(gamma.shape[2:])
     rhs: list[np.ndarray] = []
     for bk, k in enumerate(order):
@@ -245,8 +256,13 @@ def solve(
             for s, sigma, perp in ends[bk]:
                 np.multiply(perp[a], angular[s], out=scratch)
                 scratch += linear[s, a]
-                scratch *= sigma
-                value -= scratch
+                if isinstance(sigma, float) and sigma < 0:
+                    value += scratch
+                elif isinstance(sigma, float):
+                    value -= scratch
+                else:
+                    scratch *= sigma
+                    value -= scratch
             rhs.append(value)
 
     # Sparse Cholesky S = L L^T with structural zeros skipped, then the two triangular solves.
@@ -355,6 +371,6 @@ def induced_accelerations(
     constraint = constraints(model, com, joint_position, contact_position, contact_active)
     sources, load, gamma = source_loads(model, constraint, omega, moments, external)
     acceleration, angular_acceleration, force = (
-        np.moveaxis(x, (-1, -2), (0, 1)) for x in solve(model, constraint, load, gamma)
+        np.moveaxis(x, (-1, -2), (0, 1)) for x in _solve_in_place(model, constraint, load, gamma)
     )
     return Induced(sources, acceleration, angular_acceleration, force)

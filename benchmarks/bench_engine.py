@@ -1,0 +1,193 @@
+"""Frames per second of the induced-acceleration engine against the paper's per-frame loop.
+
+Run: ``python benchmarks/bench_engine.py`` (one BLAS thread; prints a table of per-frame times
+and ratios against the baseline measured in the same run).
+
+* baseline: a plain Python loop over frames that builds the 20×20 matrix ``A`` and the six
+  right-hand sides (gravity, velocity, three joint moments, total) and calls
+  ``numpy.linalg.solve`` — the paper's method, as it would be written today;
+* batched dense: the same matrices for all frames at once (``assemble_system``) and one
+  broadcast ``numpy.linalg.solve``;
+* engine: ``induced_accelerations`` (levers, right-hand sides, sparse Schur-complement
+  Cholesky, frames-first results);
+* analyze: the whole ``inducedgait.analyze`` from a trial table (filtering, kinematics, power,
+  labelled Dataset).
+"""
+
+from __future__ import annotations
+
+import os
+
+for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[variable] = "1"
+
+import platform  # noqa: E402
+import statistics  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from inducedgait import analyze  # noqa: E402
+from inducedgait.equations import assemble_system, constraints  # noqa: E402
+from inducedgait.induced import induced_accelerations, source_loads  # noqa: E402
+from inducedgait.model import Model, one_leg_model, winter_segments  # noqa: E402
+
+N_FRAMES = 10_000
+N_BASELINE = 1_000
+REPEATS = 7
+LENGTHS = {"foot": 0.15, "shank": 0.43, "thigh": 0.44, "hat": 0.52}
+
+
+def make_state(rng: np.random.Generator, n_frames: int) -> dict[str, np.ndarray]:
+    """Random standing-like postures, half of them in stance, as arrays (seeded)."""
+    angle = np.array([-0.3, -1.7, -1.4, 1.5]) + 0.3 * rng.standard_normal((n_frames, 4))
+    unit = np.stack([np.cos(angle), np.sin(angle)], axis=-1)
+    length = np.array(list(LENGTHS.values()))[:, None]
+    ankle = rng.standard_normal((n_frames, 2)) * 0.1 + [0.0, 0.08]
+    mtp = ankle + length[0] * unit[:, 0]
+    knee = ankle - length[1] * unit[:, 1]
+    hip = knee - length[2] * unit[:, 2]
+    shoulder = hip + length[3] * unit[:, 3]
+    return {
+        "points": {"mtp": mtp, "ankle": ankle, "knee": knee, "hip": hip, "shoulder": shoulder},
+        "omega": rng.standard_normal((n_frames, 4)) * 3,
+        "moments": rng.standard_normal((n_frames, 3)) * 50,
+        "cop": np.stack([ankle[:, 0] + 0.05, np.zeros(n_frames)], axis=1)[:, None],
+        "active": (rng.random((n_frames, 1)) < 0.5),
+    }
+
+
+def com_of(model: Model, points: dict[str, np.ndarray]) -> np.ndarray:
+    return np.stack(
+        [
+            points[s.proximal] + s.com * (points[s.distal] - points[s.proximal])
+            for s in model.segments
+        ],
+        axis=1,
+    )
+
+
+def engine(model: Model, state: dict, com: np.ndarray, joints: np.ndarray):
+    return induced_accelerations(
+        model, com, state["omega"], joints, state["cop"], state["active"], state["moments"]
+    )
+
+
+def batched_dense(model: Model, state: dict, com: np.ndarray, joints: np.ndarray):
+    constraint = constraints(model, com, joints, state["cop"], state["active"])
+    _, load, gamma = source_loads(model, constraint, state["omega"], state["moments"])
+    A, c = assemble_system(model, constraint, load, gamma)
+    return np.linalg.solve(A, c)
+
+
+def baseline(model: Model, state: dict, com: np.ndarray, joints: np.ndarray, n: int) -> list:
+    """Per frame: build the 20×20 A and the six right-hand sides with scalars, then solve."""
+    mass = [s.mass for s in model.segments]
+    inertia = [s.inertia for s in model.segments]
+    g = model.gravity
+    # (proximal segment, distal segment) of ankle, knee, hip; the contact is on the foot (0).
+    pairs = [(1, 0), (2, 1), (3, 2)]
+    out = []
+    for f in range(n):
+        A = np.zeros((20, 20))
+        c = np.zeros((20, 6))
+        r, w, M = com[f], state["omega"][f], state["moments"][f]
+        for s in range(4):
+            A[2 * s, 8 + 2 * s] = A[2 * s + 1, 9 + 2 * s] = mass[s]
+            A[8 + s, 16 + s] = inertia[s]
+            c[2 * s + 1, 0] = -mass[s] * g
+        blocks = [(k, pairs[k], joints[f, k]) for k in range(3)]
+        blocks.append((3, (0, None), state["cop"][f, 0]))
+        for k, (p, d), point in blocks:
+            row = 12 + 2 * k
+            if k == 3 and not state["active"][f, 0]:
+                A[row, 2 * k] = A[row + 1, 2 * k + 1] = 1.0
+                continue
+            for s, sigma in ((p, 1.0), (d, -1.0)):
+                if s is None:
+                    continue
+                dx, dy = point[0] - r[s, 0], point[1] - r[s, 1]
+                A[2 * s, 2 * k] -= sigma
+                A[2 * s + 1, 2 * k + 1] -= sigma
+                A[8 + s, 2 * k] += sigma * dy
+                A[8 + s, 2 * k + 1] -= sigma * dx
+                A[row, 8 + 2 * s] += sigma
+                A[row + 1, 9 + 2 * s] += sigma
+                A[row, 16 + s] -= sigma * dy
+                A[row + 1, 16 + s] += sigma * dx
+                c[row, 1] += sigma * w[s] ** 2 * dx
+                c[row + 1, 1] += sigma * w[s] ** 2 * dy
+        for j, (p, d) in enumerate(pairs):
+            c[8 + d, 2 + j] += M[j]
+            c[8 + p, 2 + j] -= M[j]
+        c[:, 5] = c[:, :5].sum(axis=1)
+        out.append(np.linalg.solve(A, c))
+    return out
+
+
+def median_time(function, repeats: int = REPEATS) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def trial_table(state: dict, n_frames: int) -> pd.DataFrame:
+    """A trial table from the same postures (rate 100 Hz), for the whole analyze()."""
+    columns = {"time": np.arange(n_frames) / 100.0}
+    for name, values in state["points"].items():
+        columns[f"{name}_x"], columns[f"{name}_y"] = values.T
+    columns |= {"contact": state["active"][:, 0].astype(int)}
+    columns |= {"cop_x": state["cop"][:, 0, 0], "cop_y": state["cop"][:, 0, 1]}
+    for j, name in enumerate(("ankle", "knee", "hip")):
+        columns[f"m_{name}"] = state["moments"][:, j]
+    return pd.DataFrame(columns)
+
+
+def main() -> None:
+    rng = np.random.default_rng(20050101)
+    model = one_leg_model(winter_segments(70.0, LENGTHS))
+    state = make_state(rng, N_FRAMES)
+    com = com_of(model, state["points"])
+    joints = np.stack([state["points"][j.point] for j in model.joints], axis=1)
+
+    # All three solve the same equations: check before timing.
+    acceleration = engine(model, state, com, joints).acceleration
+    dense = batched_dense(model, state, com, joints)
+    loop = np.array(baseline(model, state, com, joints, N_BASELINE))
+    np.testing.assert_allclose(dense[:N_BASELINE], loop, rtol=1e-9, atol=1e-9)
+    engine_acceleration = acceleration.transpose(0, 2, 3, 1).reshape(N_FRAMES, 8, -1)
+    np.testing.assert_allclose(engine_acceleration, dense[:, 8:16], rtol=1e-8, atol=1e-8)
+
+    table = trial_table(state, N_FRAMES)
+    t_loop = median_time(lambda: baseline(model, state, com, joints, N_BASELINE)) / N_BASELINE
+    t_dense = median_time(lambda: batched_dense(model, state, com, joints)) / N_FRAMES
+    t_engine = median_time(lambda: engine(model, state, com, joints)) / N_FRAMES
+    t_analyze = median_time(lambda: analyze(table, model, cutoff=6.0), repeats=5) / N_FRAMES
+
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as info:
+            cpu = next(line.split(":", 1)[1].strip() for line in info if "model name" in line)
+    except (OSError, StopIteration):
+        pass
+    print(f"CPU: {cpu}; BLAS threads: 1; numpy {np.__version__}")
+    print(
+        f"{N_FRAMES} frames (baseline loop on {N_BASELINE}), "
+        f"6 right-hand sides (5 sources + total), median of {REPEATS}"
+    )
+    print(f"{'method':<44} {'us/frame':>9} {'frames/s':>11} {'vs loop':>8}")
+    for name, seconds in (
+        ("baseline: per-frame loop, 20x20 solve", t_loop),
+        ("batched dense numpy.linalg.solve", t_dense),
+        ("engine: sparse Schur-complement Cholesky", t_engine),
+        ("analyze(): filter, kinematics, power, Dataset", t_analyze),
+    ):
+        print(f"{name:<44} {seconds * 1e6:9.3f} {1 / seconds:11.0f} {t_loop / seconds:7.1f}x")
+
+
+if __name__ == "__main__":
+    main()
