@@ -123,3 +123,24 @@ def test_the_input_frame_is_not_modified(trial):
     before = trial.copy()
     analyze(trial, body_mass=BODY_MASS)
     pd.testing.assert_frame_equal(trial, before)
+
+
+def test_joint_power_is_moment_times_relative_angular_velocity(result):
+    # Independent of the engine: M_knee (omega_shank - omega_thigh) from the stored inputs.
+    omega = result.angular_velocity
+    expected = result.joint_moment.sel(joint="knee") * (
+        omega.sel(segment="shank") - omega.sel(segment="thigh")
+    )
+    assert_allclose(result.joint_power.sel(joint="knee"), expected, rtol=1e-12)
+    assert_allclose(result.joint_power.sel(joint="ground"), 0.0, atol=0)
+
+
+def test_for_a_consistent_trial_muscle_power_equals_the_summed_segment_power(result):
+    # The foot is at rest (no ground work), so the joint moments' power is the power they
+    # deliver to the segments: the paper's check (b), here to the spline's accuracy.
+    moments = ["ankle", "knee", "hip"]
+    segments = (result.power_linear + result.power_angular).sel(source=moments).sum(
+        ["source", "segment"]
+    )
+    muscles = result.joint_power.sel(joint=moments).sum("joint")
+    assert_allclose(segments, muscles, atol=0.05)

@@ -23,7 +23,7 @@ from .io.table import trial_from_frame
 from .io.trial import Trial
 from .kinematics import segment_kinematics
 from .model import Model, one_leg_model, winter_segments
-from .power import segment_power
+from .power import joint_power, segment_power
 
 __all__ = ["analyze", "load_trial", "resolve_model", "tables"]
 
@@ -296,8 +296,15 @@ def _dataset(
     joints = [joint.name for joint in body.joints] + [contact.name for contact in body.contacts]
     n_frames = trial.n_frames
     joint_moment = np.zeros((n_frames, len(joints)))
+    muscle_power = np.zeros((n_frames, len(joints)))
     if moments is not None:
         joint_moment[:, : len(body.joints)] = moments
+        index = body.segment_index
+        for j, joint in enumerate(body.joints):
+            omega_distal = kinematics.omega[:, index[joint.distal]]
+            omega_proximal = kinematics.omega[:, index[joint.proximal]]
+            muscle_power[:, j] = joint_power(moments[:, j], omega_distal, omega_proximal)
+    grf = np.full((n_frames, 2), np.nan) if trial.grf is None else trial.grf
     points = list(kinematics.points)
     data = {
         "acceleration": _variable(
@@ -367,6 +374,24 @@ def _dataset(
             "centre of pressure where the foot has contact",
         ),
         "contact": _variable(("time",), active, "1", "ground contact"),
+        "joint_power": _variable(
+            ("time", "joint"),
+            muscle_power,
+            "W",
+            "muscle (joint) power M (omega_distal - omega_proximal)",
+        ),
+        "grf_measured": _variable(
+            ("time", "component"), grf, "N", "measured ground reaction force (NaN: none)"
+        ),
+        "segment_mass": _variable(
+            ("segment",), np.array([s.mass for s in body.segments]), "kg", "segment mass"
+        ),
+        "segment_inertia": _variable(
+            ("segment",),
+            np.array([s.inertia for s in body.segments]),
+            "kg m^2",
+            "moment of inertia about the CoM",
+        ),
     }
     coords = {
         "time": _variable(("time",), trial.time, "s", "time"),
@@ -382,8 +407,6 @@ def _dataset(
         "cutoff": "none" if cutoff is None else float(cutoff),
         "contact_threshold": float(contact_threshold),
         "gravity": float(body.gravity),
-        "masses": [segment.mass for segment in body.segments],
-        "inertias": [segment.inertia for segment in body.segments],
     }
     if body.body_mass is not None:
         attrs["body_mass"] = float(body.body_mass)
