@@ -198,3 +198,54 @@ def test_a_model_file_gives_the_same_result_as_its_values(trial_file, tmp_path, 
     assert main(["analyze", str(trial_file), "--model", str(model), "--out", str(tmp_path)]) == 0
     frame = pd.read_csv(tmp_path / "power.csv")
     assert set(frame.source) == {"gravity", "velocity", "ankle", "knee", "hip", "total"}
+
+
+def test_inverse_writes_joint_moments_like_the_api(trial_file, tmp_path, capsys):
+    from inducedgait.pipeline import inverse, inverse_table
+
+    assert main(["inverse", str(trial_file), "--body-mass", "70", "--out", str(tmp_path)]) == 0
+    written = pd.read_csv(tmp_path / "joint_moments.csv")
+    expected = inverse_table(inverse(trial_file, body_mass=70.0))
+    assert written.columns.tolist() == ["time", "joint", "moment", "fx", "fy"]
+    assert written.joint.tolist() == expected.joint.tolist()
+    assert_allclose(written[["moment", "fx", "fy"]], expected[["moment", "fx", "fy"]], rtol=0)
+
+
+def test_inverse_without_a_force_plate_is_one_line(trial_file, tmp_path, capsys):
+    path = edit(
+        trial_file, tmp_path, lambda f: f.drop(columns=["grf_x", "grf_y"]).assign(contact=1)
+    )
+    out = tmp_path / "out"
+    assert main(["inverse", str(path), "--body-mass", "70", "--out", str(out)]) == 2
+    assert "grf_x" in one_error_line(capsys)
+    assert not out.exists()
+
+
+def test_validate_prints_the_summary_and_writes_both_tables(trial_file, tmp_path, capsys):
+    arguments = ["validate", str(trial_file), "--body-mass", "70", "--cutoff", "none"]
+    assert main([*arguments, "--out", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    assert "stance after 100 ms" in printed and "power_rms" in printed
+    table = pd.read_csv(tmp_path / "validation.csv")
+    assert table.columns.tolist() == [
+        "time",
+        "grf_x_measured",
+        "grf_y_measured",
+        "grf_x_model",
+        "grf_y_model",
+        "p_muscle",
+        "p_segments",
+    ]
+    # A consistent trial: the model's GRF is the measured one (spline accuracy, ~0.5 N).
+    assert_allclose(table.grf_y_model, table.grf_y_measured, atol=0.5)
+    assert (tmp_path / "validation_summary.csv").exists()
+
+
+def test_a_contralateral_trial_with_other_frames_is_one_line(trial_file, tmp_path, capsys):
+    other = edit(trial_file, tmp_path, lambda f: f.iloc[:-3])
+    out = tmp_path / "out"
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", "--contralateral", str(other)]
+    assert main([*arguments, "--out", str(out)]) == 2
+    line = one_error_line(capsys)
+    assert "bad.csv" in line and "time" in line
+    assert not out.exists()

@@ -518,6 +518,15 @@ def test_csv_unterminated_quote(tmp_path: Path) -> None:
     assert info.value.file == str(path)
 
 
+def test_csv_pandas_failure_becomes_an_input_error(tmp_path: Path) -> None:
+    # A short unterminated quote passes the csv module (one long last field) but not pandas.
+    path = _write(tmp_path / "walk.csv", 'time,mtp_x\n0.0,"abc\n')
+    with pytest.raises(InputError, match="not a CSV table: Error tokenizing data") as info:
+        read_csv(path)
+    assert info.value.file == str(path)
+    assert isinstance(info.value.__cause__, pd.errors.ParserError)
+
+
 def test_csv_row_with_extra_fields(tmp_path: Path) -> None:
     # pandas would shift such rows' first fields into the index, or drop the extra values.
     lines = _table().to_csv(index=False).splitlines()

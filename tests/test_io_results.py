@@ -228,7 +228,7 @@ def test_target_is_a_folder(tmp_path: Path) -> None:
     assert _listing(tmp_path) == {}
 
 
-@pytest.mark.parametrize("path", ["", "out/"])
+@pytest.mark.parametrize("path", ["", "out/", "out/.."])
 def test_write_csv_needs_a_file_name(path: str) -> None:
     with pytest.raises(InputError, match="is not a file name") as info:
         write_csv_atomic(_tables()["power.csv"], path)

@@ -15,6 +15,7 @@ RANK = {
     **dict.fromkeys(CORE, 1),
     "io": 2,
     "pipeline": 3,
+    "validation": 3,
     "plots": 4,
     "report": 5,
     "cli": 6,

@@ -82,3 +82,10 @@ def test_winter_rejects_bad_body_mass_and_lengths():
         winter_segments(-1.0, {"foot": 0.2})
     with pytest.raises(ModelError, match="length"):
         winter_segments(70.0, {"foot": 0.0})
+
+
+@pytest.mark.parametrize("body_mass", [0.0, -70.0, float("inf"), float("nan")])
+def test_model_rejects_a_body_mass_that_is_not_a_positive_number(body_mass):
+    with pytest.raises(ModelError) as info:
+        one_leg_model(GOOD, body_mass=body_mass)
+    assert info.value.key == "body_mass"

@@ -56,10 +56,22 @@ def test_passing_the_model_object_gives_the_same_numbers(result, trial):
     assert_allclose(again.acceleration, result.acceleration, rtol=1e-10, atol=1e-10)
 
 
-def test_without_moments_only_gravity_and_velocity_and_a_note(trial):
-    bare = analyze(trial.drop(columns=["m_ankle", "m_knee", "m_hip"]), body_mass=BODY_MASS)
-    assert bare.source.values.tolist() == ["gravity", "velocity", "total"]
-    assert any("m_ankle" in note for note in bare.attrs["notes"])
+def test_without_moment_columns_the_moments_come_from_inverse_dynamics(trial):
+    bare = trial.drop(columns=["m_ankle", "m_knee", "m_hip"])
+    result = analyze(bare, body_mass=BODY_MASS, cutoff=None)
+    assert any("inverse dynamics" in note for note in result.attrs["notes"])
+    # The example's moments came from the exact accelerations; the analysis differentiates the
+    # points (O(h⁴) splines): within 0.05 N m of moments up to ~120 N m.
+    expected = trial[["m_ankle", "m_knee", "m_hip"]].to_numpy()
+    assert_allclose(result.joint_moment.sel(joint=["ankle", "knee", "hip"]), expected, atol=0.05)
+
+
+def test_without_moments_or_force_plate_only_gravity_and_velocity_and_a_note(trial):
+    bare = trial.drop(columns=["m_ankle", "m_knee", "m_hip", "grf_x", "grf_y"])
+    bare["contact"] = 1
+    result = analyze(bare, body_mass=BODY_MASS)
+    assert result.source.values.tolist() == ["gravity", "velocity", "total"]
+    assert any("m_ankle" in note for note in result.attrs["notes"])
 
 
 def test_without_force_data_the_foot_is_free_and_says_so(trial):
@@ -139,8 +151,109 @@ def test_for_a_consistent_trial_muscle_power_equals_the_summed_segment_power(res
     # The foot is at rest (no ground work), so the joint moments' power is the power they
     # deliver to the segments: the paper's check (b), here to the spline's accuracy.
     moments = ["ankle", "knee", "hip"]
-    segments = (result.power_linear + result.power_angular).sel(source=moments).sum(
-        ["source", "segment"]
+    segments = (
+        (result.power_linear + result.power_angular).sel(source=moments).sum(["source", "segment"])
     )
     muscles = result.joint_power.sel(joint=moments).sum("joint")
     assert_allclose(segments, muscles, atol=0.05)
+
+
+def two_footed(trial):
+    """The example's motion done on two identical feet side by side, each carrying half.
+
+    The body is then the HAT plus two legs; its ground reaction Σ m (a − g) and CoP (from its
+    moment balance) are computed here from the measured kinematics, independently of the
+    package's inverse dynamics, and split equally between the feet.
+    """
+    model = example_model()
+    kinematics = analyze(trial, model, cutoff=None)
+    mass = kinematics.segment_mass.values
+    weight = np.array([2.0, 2.0, 2.0, 1.0])  # foot, shank, thigh twice; the HAT once
+    com = kinematics.com.values
+    inertia = kinematics.segment_inertia.values
+    pull = (weight * mass)[:, None] * (kinematics.com_acceleration.values - [0.0, -9.81])
+    grf = pull.sum(axis=1)
+    moment = (com[..., 0] * pull[..., 1] - com[..., 1] * pull[..., 0]).sum(axis=1)
+    moment += (weight * inertia * kinematics.measured_angular_acceleration.values).sum(axis=1)
+    half = trial.drop(columns=["m_ankle", "m_knee", "m_hip"]).copy()
+    half["grf_x"], half["grf_y"] = grf[:, 0] / 2, grf[:, 1] / 2
+    half["cop_x"], half["cop_y"] = moment / grf[:, 1], 0.0
+    return half
+
+
+def test_the_other_leg_closes_the_equations_of_the_hat(trial):
+    half = two_footed(trial)
+    alone = analyze(half, example_model(), cutoff=None)
+    both = analyze(half, example_model(), cutoff=None, contralateral=half.copy())
+    assert "contralateral" in both.source.values
+    # With the other leg's hip load the one-leg model reproduces the measured motion (spline
+    # accuracy, as in the test above); without it the HAT falls short of half its support.
+    total = both.acceleration.sel(source="total")
+    assert_allclose(total, both.com_acceleration, atol=2e-3)
+    assert_allclose(
+        both.angular_acceleration.sel(source="total"), both.measured_angular_acceleration, atol=2e-2
+    )
+    missing = alone.acceleration.sel(source="total", segment="hat") - alone.com_acceleration.sel(
+        segment="hat"
+    )
+    assert float(abs(missing).max()) > 1.0
+
+
+def test_a_treadmill_is_detected_and_powers_are_in_the_belt_frame(trial, result):
+    speed = 1.2
+    moving = trial.copy()
+    for name in ("mtp", "ankle", "knee", "hip", "shoulder", "cop"):
+        moving[f"{name}_x"] -= speed * moving["time"]
+    on_belt = analyze(moving, body_mass=BODY_MASS, cutoff=None)
+    assert_allclose(on_belt.attrs["belt_speed"], speed, rtol=1e-6)
+    assert any("treadmill" in note for note in on_belt.attrs["notes"])
+    # Accelerations do not change with a uniform velocity; in the belt frame neither do powers.
+    assert_allclose(on_belt.acceleration, result.acceleration, atol=1e-9)
+    assert_allclose(on_belt.power_linear, result.power_linear, atol=1e-6)
+    lab = analyze(moving, body_mass=BODY_MASS, cutoff=None, belt_speed=0.0)
+    assert lab.attrs["belt_speed"] == 0.0
+    assert float(abs(lab.power_linear - result.power_linear).max()) > 10.0
+
+
+def test_contralateral_frames_must_match(trial):
+    with pytest.raises(InputError, match=r"times differ"):
+        analyze(trial, body_mass=BODY_MASS, contralateral=trial.iloc[:-5])
+
+
+@pytest.mark.parametrize(
+    ("side", "csv", "toml"),
+    [("r", "right.csv", "segments_opensim.toml"), ("l", "left.csv", "segments_opensim_left.toml")],
+)
+def test_inverse_dynamics_agrees_with_opensim_on_the_shared_trial(shared_data, side, csv, toml):
+    from inducedgait.pipeline import inverse
+
+    result = inverse(shared_data / csv, shared_data / toml)
+    reference = pd.read_csv(shared_data / "id_reference.csv")
+    stance = reference[f"contact_{side}"].to_numpy() == 1
+    # The issue's bounds: RMS over stance ≤ 2 % of the peak moment at ankle and knee (the knee
+    # against the moment about the knee centre, the 2-D hinge's), ≤ 5 % at the hip.
+    for joint, column, bound in (
+        ("ankle", f"ankle_{side}", 0.02),
+        ("knee", f"knee_{side}_centre", 0.02),
+        ("hip", f"hip_{side}", 0.05),
+    ):
+        ours = result.joint_moment.sel(joint=joint).to_numpy()[stance]
+        theirs = reference[column].to_numpy()[stance]
+        rms = np.sqrt(np.mean((ours - theirs) ** 2))
+        assert rms <= bound * np.abs(theirs).max(), (joint, rms)
+
+
+def test_validate_on_the_shared_trial_is_near_the_paper(shared_data):
+    from inducedgait.validation import validation_summary, validation_table
+
+    result = analyze(
+        shared_data / "right.csv",
+        shared_data / "segments_opensim.toml",
+        contralateral=shared_data / "left.csv",
+    )
+    summary = validation_summary(result, validation_table(result)).set_index("part")
+    later = summary.loc["stance after 100 ms"]
+    # Measured here: vertical RMS 2.8–4.2 N after the first 100 ms (paper: < 10 N), and the
+    # power check 11 W RMS in the belt frame (paper: ≤ 20 W). Bounds leave a margin of ~2.
+    assert (later["grf_rms_y"] < 10.0).all()
+    assert summary.loc["trial", "power_rms"] < 20.0

@@ -1,4 +1,4 @@
-"""The ``inducedgait`` command: ``analyze`` a trial, or run the ``demo``.
+"""The ``inducedgait`` command: ``analyze``, ``inverse``, ``validate`` a trial, or run the ``demo``.
 
 Exit status 0 on success and 2 with one line ``error: …`` on bad input (DESIGN §2). Only
 :class:`~inducedgait.errors.InducedGaitError` is caught: anything else is a bug and keeps its
@@ -12,13 +12,13 @@ import logging
 import math
 import sys
 from collections.abc import Sequence
-from pathlib import Path
 from typing import NoReturn
 
 from .errors import InducedGaitError
 from .io.example import EXAMPLE_BODY_MASS, example_trial
 from .io.results import write_tables_atomic
-from .pipeline import analyze, tables
+from .pipeline import analyze, inverse, inverse_table, tables
+from .validation import validation_summary, validation_table
 
 __all__ = ["main"]
 
@@ -64,7 +64,18 @@ def _non_negative(text: str) -> float:
     return value
 
 
-def _add_analysis_options(parser: argparse.ArgumentParser, *, out: str) -> None:
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
+    parser.add_argument("trial", metavar="TRIAL", help="trial table (.csv, DESIGN §2)")
     body = parser.add_mutually_exclusive_group()
     body.add_argument("--model", metavar="MODEL.toml", help="segment parameters (DESIGN §2)")
     body.add_argument(
@@ -91,6 +102,21 @@ def _add_analysis_options(parser: argparse.ArgumentParser, *, out: str) -> None:
     parser.add_argument("--out", metavar="DIR", default=out, help=f"output folder (default {out})")
 
 
+def _add_leg_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--contralateral",
+        metavar="OTHER.csv",
+        help="the other leg's trial table (same frames): its hip force and moment become the "
+        "source 'contralateral'",
+    )
+    parser.add_argument(
+        "--belt-speed",
+        metavar="M/S",
+        type=_number,
+        help="treadmill belt speed for powers in the belt's frame (default: detected; 0: lab)",
+    )
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="inducedgait",
@@ -102,8 +128,22 @@ def _parser() -> argparse.ArgumentParser:
         help="induced accelerations, reactions and powers of one trial",
         description="Write induced_accelerations.csv, reactions.csv and power.csv for a trial.",
     )
-    analyze_parser.add_argument("trial", metavar="TRIAL", help="trial table (.csv, DESIGN §2)")
-    _add_analysis_options(analyze_parser, out=".")
+    _add_trial_options(analyze_parser, out=".")
+    _add_leg_options(analyze_parser)
+    inverse_parser = commands.add_parser(
+        "inverse",
+        help="joint moments and forces by inverse dynamics",
+        description="Write joint_moments.csv (time, joint, moment, fx, fy) from the trial's "
+        "kinematics and force plate.",
+    )
+    _add_trial_options(inverse_parser, out=".")
+    validate_parser = commands.add_parser(
+        "validate",
+        help="the paper's two checks: predicted vs measured GRF, muscle vs segment power",
+        description="Write validation.csv and validation_summary.csv and print the summary.",
+    )
+    _add_trial_options(validate_parser, out=".")
+    _add_leg_options(validate_parser)
     demo_parser = commands.add_parser(
         "demo",
         help="analyse the built-in synthetic example trial",
@@ -116,14 +156,43 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _report(result, paths: list[Path]) -> None:
-    for note in result.attrs["notes"]:
-        print(f"note: {note}")
-    n_frames = result.sizes["time"]
-    sources = ", ".join(str(source) for source in result.source.values)
-    print(f"analysed {n_frames} frames of {result.attrs['trial']}; sources: {sources}")
-    for path in paths:
-        print(f"wrote {path}")
+def _options(arguments: argparse.Namespace) -> dict:
+    return {
+        "body_mass": arguments.body_mass,
+        "cutoff": arguments.cutoff,
+        "contact_threshold": arguments.contact_threshold,
+    }
+
+
+def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str]]:
+    """The tables to write, the notes and the lines to print, for one command."""
+    if arguments.command == "demo":
+        trial = example_trial()
+        result = analyze(trial, body_mass=EXAMPLE_BODY_MASS)
+        summary = [
+            f"analysed the synthetic example (a one-leg squat, see README): {_sources(result)}"
+        ]
+        return {"example_trial.csv": trial, **tables(result)}, result.attrs["notes"], summary
+    if arguments.command == "inverse":
+        result = inverse(arguments.trial, arguments.model, **_options(arguments))
+        lines = [f"inverse dynamics of {result.sizes['time']} frames of {result.attrs['trial']}"]
+        return {"joint_moments.csv": inverse_table(result)}, result.attrs["notes"], lines
+    legs = {"contralateral": arguments.contralateral, "belt_speed": arguments.belt_speed}
+    result = analyze(arguments.trial, arguments.model, **_options(arguments), **legs)
+    lines = [
+        f"analysed {result.sizes['time']} frames of {result.attrs['trial']}: {_sources(result)}"
+    ]
+    if arguments.command == "analyze":
+        return tables(result), result.attrs["notes"], lines
+    table = validation_table(result)
+    summary = validation_summary(result, table)
+    lines.append(summary.to_string(index=False, float_format=lambda value: f"{value:.2f}"))
+    written = {"validation.csv": table, "validation_summary.csv": summary}
+    return written, result.attrs["notes"], lines
+
+
+def _sources(result) -> str:
+    return "sources " + ", ".join(str(source) for source in result.source.values)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -147,25 +216,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     arguments = _parser().parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
     try:
-        if arguments.command == "demo":
-            trial = example_trial()
-            result = analyze(trial, body_mass=EXAMPLE_BODY_MASS)
-            result.attrs["trial"] = "the synthetic example (a one-leg squat, see README)"
-            written = {"example_trial.csv": trial, **tables(result)}
-        else:
-            result = analyze(
-                arguments.trial,
-                arguments.model,
-                body_mass=arguments.body_mass,
-                cutoff=arguments.cutoff,
-                contact_threshold=arguments.contact_threshold,
-            )
-            written = tables(result)
+        written, notes, lines = _run(arguments)
         paths = write_tables_atomic(written, arguments.out)
     except InducedGaitError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
-    _report(result, paths)
+    for note in notes:
+        print(f"note: {note}")
+    for line in lines:
+        print(line)
+    for path in paths:
+        print(f"wrote {path}")
     return 0
 
 

@@ -224,7 +224,9 @@ class Model:
                 )
         if not (math.isfinite(self.gravity) and self.gravity >= 0):
             raise ModelError(f"must be >= 0 m/s^2, got {self.gravity}", key="gravity")
-        if self.body_mass is not None and not self.body_mass > 0:
+        if self.body_mass is not None and not (
+            math.isfinite(self.body_mass) and self.body_mass > 0
+        ):
             raise ModelError(f"must be > 0 kg, got {self.body_mass}", key="body_mass")
 
     @property

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -17,15 +18,16 @@ import xarray as xr
 
 from .errors import InputError
 from .induced import induced_accelerations
+from .inverse import inverse_dynamics
 from .io import read_trial
 from .io.model_toml import read_model
 from .io.table import trial_from_frame
 from .io.trial import Trial
-from .kinematics import segment_kinematics
+from .kinematics import SegmentKinematics, segment_kinematics
 from .model import Model, one_leg_model, winter_segments
 from .power import joint_power, segment_power
 
-__all__ = ["analyze", "load_trial", "resolve_model", "tables"]
+__all__ = ["analyze", "inverse", "inverse_table", "load_trial", "resolve_model", "tables"]
 
 TrialLike = str | os.PathLike | pd.DataFrame | Trial
 ModelLike = str | os.PathLike | Model | None
@@ -166,6 +168,94 @@ def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[s
     return active, notes
 
 
+@dataclass(frozen=True)
+class _Leg:
+    """One measured leg, ready for the core: its trial, model, kinematics and contact."""
+
+    trial: Trial
+    body: Model
+    kinematics: SegmentKinematics
+    active: np.ndarray
+    contact_position: np.ndarray
+    notes: tuple[str, ...]
+
+    @property
+    def contact_force(self) -> np.ndarray:
+        """Measured force of the ground on the foot, zero without contact, (n_frames, 1, 2)."""
+        if self.trial.grf is None:
+            return np.zeros_like(self.contact_position)
+        return np.where(self.active[:, None], self.trial.grf, 0.0)[:, None, :]
+
+    def inverse_dynamics(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Joint moments, joint forces and the HAT's residual from the measured GRF."""
+        k = self.kinematics
+        return inverse_dynamics(
+            self.body,
+            k.com,
+            k.com_acceleration,
+            k.alpha,
+            k.joint_position,
+            self.contact_force,
+            self.contact_position,
+        )
+
+
+def _prepare(
+    trial: TrialLike,
+    model: ModelLike,
+    *,
+    body_mass: float | None,
+    cutoff: float | None,
+    contact_threshold: float,
+) -> _Leg:
+    trial = load_trial(trial)
+    body = resolve_model(model, trial, body_mass=body_mass)
+    _check_options(trial, cutoff, contact_threshold)
+    active, notes = _contact(trial, contact_threshold)
+    kinematics = segment_kinematics(body, trial.time, trial.points, cutoff)
+    # Where the foot is free its contact point is unused; any finite point will do.
+    fallback = kinematics.points["ankle"]
+    cop = fallback if trial.cop is None else np.nan_to_num(trial.cop)
+    contact_position = np.where(active[:, None], cop, fallback)[:, None, :]
+    return _Leg(trial, body, kinematics, active, contact_position, (*trial.notes, *notes))
+
+
+def _joint_moments(leg: _Leg) -> tuple[np.ndarray | None, list[str]]:
+    """The trial's moment columns, else inverse dynamics from its force plate, else none."""
+    if leg.trial.moments is not None:
+        return np.stack([leg.trial.moments[j.name] for j in leg.body.joints], axis=1), []
+    if leg.trial.grf is not None:
+        moments, _, _ = leg.inverse_dynamics()
+        return moments, ["joint moments from inverse dynamics with the measured ground reaction"]
+    return None, [
+        "no joint moments (no m_ankle, m_knee, m_hip columns and no force plate): only "
+        "gravity and velocity are sources"
+    ]
+
+
+def _contralateral_load(leg: _Leg, other: _Leg) -> np.ndarray:
+    """Load of the other leg's hip on the HAT, (n_frames, n_segments, 3): force and moment."""
+    if other.trial.n_frames != leg.trial.n_frames or not np.allclose(
+        other.trial.time, leg.trial.time, rtol=0, atol=1e-6
+    ):
+        raise InputError(
+            f"the other leg's times differ from {leg.trial.source}'s; both must share the frames",
+            file=other.trial.source,
+            column="time",
+        )
+    moments, forces, _ = other.inverse_dynamics()
+    hip = next(j for j, joint in enumerate(other.body.joints) if joint.name == "hip")
+    root = other.body.joints[hip].proximal
+    s = leg.body.segment_index[root]
+    # The other thigh pushes on the HAT with F at its own hip point; the HAT, proximal, receives -M.
+    lever = other.kinematics.joint_position[:, hip] - leg.kinematics.com[:, s]
+    force = forces[:, hip]
+    load = np.zeros((leg.trial.n_frames, len(leg.body.segments), 3))
+    load[:, s, :2] = force
+    load[:, s, 2] = lever[:, 0] * force[:, 1] - lever[:, 1] * force[:, 0] - moments[:, hip]
+    return load
+
+
 def analyze(
     trial: TrialLike,
     model: ModelLike = None,
@@ -173,6 +263,8 @@ def analyze(
     body_mass: float | None = None,
     cutoff: float | None = 6.0,
     contact_threshold: float = 20.0,
+    contralateral: TrialLike | None = None,
+    belt_speed: float | None = None,
 ) -> xr.Dataset:
     """Induced accelerations, reaction forces and powers of every source (Hof & Otten 2005).
 
@@ -191,6 +283,14 @@ def analyze(
     contact_threshold : float, default 20.0
         Vertical ground reaction force above which the foot is pinned at the centre of pressure
         (unless the table has a ``contact`` column). Units: N.
+    contralateral : str, path, pandas.DataFrame or Trial, optional
+        The other leg's trial table (same frames, its own points and force plate). Its hip force
+        and moment, from inverse dynamics with the same model's leg segments, act on the HAT
+        at its own hip point and become the source ``contralateral``.
+    belt_speed : float, optional
+        Treadmill belt speed; powers are computed in the belt's frame (every velocity plus
+        ``belt_speed`` forward). ``None`` detects a treadmill from the stance foot moving
+        backwards; 0 keeps the lab frame. Units: m/s.
 
     Returns
     -------
@@ -209,8 +309,9 @@ def analyze(
 
     Notes
     -----
-    Signs: DESIGN §1 (x forward, y up, counter-clockwise positive; joint moment of the proximal
-    on the distal segment, joint force of the distal on the proximal one).
+    Joint moments come from the trial's ``m_*`` columns, else from inverse dynamics with its
+    force plate. Signs: DESIGN §1 (x forward, y up, counter-clockwise positive; joint moment
+    of the proximal on the distal segment, joint force of the distal on the proximal one).
 
     Examples
     --------
@@ -221,56 +322,86 @@ def analyze(
     >>> result.acceleration.dims
     ('time', 'source', 'segment', 'component')
     """
-    trial = load_trial(trial)
-    body = resolve_model(model, trial, body_mass=body_mass)
-    _check_options(trial, cutoff, contact_threshold)
-    active, notes = _contact(trial, contact_threshold)
-    kinematics = segment_kinematics(body, trial.time, trial.points, cutoff)
-    # Where the foot is free its contact point is unused; any finite point will do.
-    fallback = kinematics.points["ankle"]
-    cop = fallback if trial.cop is None else np.nan_to_num(trial.cop)
-    contact_position = np.where(active[:, None], cop, fallback)[:, None, :]
-    moments = None
-    if trial.moments is not None:
-        moments = np.stack([trial.moments[joint.name] for joint in body.joints], axis=1)
-    else:
+    options = {"body_mass": body_mass, "cutoff": cutoff, "contact_threshold": contact_threshold}
+    leg = _prepare(trial, model, **options)
+    moments, notes = _joint_moments(leg)
+    external = {}
+    if contralateral is not None:
+        # The same model for the other leg's segments (Winter's table: scaled to its lengths).
+        other = _prepare(contralateral, model, **options)
+        external["contralateral"] = _contralateral_load(leg, other)
         notes.append(
-            "no joint-moment columns (m_ankle, m_knee, m_hip): only gravity and velocity "
-            "are sources"
+            f"contralateral: hip force and moment of {other.trial.source} by inverse dynamics"
         )
+    k = leg.kinematics
     induced = induced_accelerations(
-        body,
-        kinematics.com,
-        kinematics.omega,
-        kinematics.joint_position,
-        contact_position,
-        active[:, None],
+        leg.body,
+        k.com,
+        k.omega,
+        k.joint_position,
+        leg.contact_position,
+        leg.active[:, None],
         moments,
+        external,
     )
-    mass = np.array([segment.mass for segment in body.segments])
-    inertia = np.array([segment.inertia for segment in body.segments])
+    belt, belt_notes = _belt_speed(leg, belt_speed)
+    velocity = k.com_velocity + np.array([belt, 0.0])
+    mass = np.array([segment.mass for segment in leg.body.segments])
+    inertia = np.array([segment.inertia for segment in leg.body.segments])
     p_linear, p_angular = segment_power(
-        mass,
-        inertia,
-        induced.acceleration,
-        induced.angular_acceleration,
-        kinematics.com_velocity,
-        kinematics.omega,
+        mass, inertia, induced.acceleration, induced.angular_acceleration, velocity, k.omega
     )
-    return _dataset(
-        trial,
-        body,
-        kinematics,
+    result = _dataset(
+        leg.trial,
+        leg.body,
+        k,
         induced,
         p_linear,
         p_angular,
-        active,
-        contact_position[:, 0],
+        leg.active,
+        leg.contact_position[:, 0],
         moments,
-        [*trial.notes, *notes],
+        [*leg.notes, *notes, *belt_notes],
         cutoff=cutoff,
         contact_threshold=contact_threshold,
     )
+    result.attrs["belt_speed"] = belt
+    return result
+
+
+#: A stance foot whose CoP point moves backwards faster than this is on a treadmill. Units: m/s.
+_TREADMILL_SPEED = 0.3
+#: … and does so steadily: the spread (interquartile range) of that speed stays below. Units: m/s.
+_TREADMILL_SPREAD = 0.25
+
+
+def _belt_speed(leg: _Leg, belt_speed: float | None) -> tuple[float, list[str]]:
+    """The belt speed to add to every velocity for power, and what to say about it."""
+    if belt_speed is not None:
+        if isinstance(belt_speed, bool) or not (
+            isinstance(belt_speed, int | float) and math.isfinite(belt_speed)
+        ):
+            raise InputError(f"belt speed must be a number of m/s, got {belt_speed!r}")
+        if belt_speed == 0:
+            return 0.0, []
+        return float(belt_speed), [
+            f"powers in the frame of a belt moving backwards at {belt_speed:g} m/s (given)"
+        ]
+    if leg.active.sum() < 4:
+        return 0.0, []
+    k = leg.kinematics
+    foot = leg.body.segment_index[leg.body.contacts[0].segment]
+    lever = leg.contact_position[:, 0] - k.com[:, foot]
+    # Velocity of the foot's material point under the CoP: zero over ground, -belt on a belt.
+    speed = (k.com_velocity[:, foot, 0] - k.omega[:, foot] * lever[:, 1])[leg.active]
+    median = float(np.median(speed))
+    spread = float(np.subtract(*np.percentile(speed, [75, 25])))
+    if median < -_TREADMILL_SPEED and spread < _TREADMILL_SPREAD:
+        return -median, [
+            f"treadmill detected: the stance foot moves backwards at {-median:.3f} m/s; powers "
+            "are in the belt's frame (give --belt-speed 0 for the lab frame)"
+        ]
+    return 0.0, []
 
 
 def _variable(dims: Sequence[str], values: np.ndarray, units: str, long_name: str) -> xr.Variable:
@@ -461,3 +592,105 @@ def tables(result: xr.Dataset) -> dict[str, pd.DataFrame]:
             ["time", "source", "segment", "p_linear", "p_angular"],
         ),
     }
+
+
+def inverse(
+    trial: TrialLike,
+    model: ModelLike = None,
+    *,
+    body_mass: float | None = None,
+    cutoff: float | None = 6.0,
+    contact_threshold: float = 20.0,
+) -> xr.Dataset:
+    """Joint moments and forces by inverse dynamics with the measured ground reaction.
+
+    Parameters
+    ----------
+    trial : str, path, pandas.DataFrame or Trial
+        The trial table of DESIGN §2 with ``grf_x, grf_y, cop_x, cop_y``.
+    model : str, path or Model, optional
+        As in :func:`analyze`.
+    body_mass : float, optional
+        As in :func:`analyze`. Units: kg.
+    cutoff : float or None, default 6.0
+        As in :func:`analyze`. Units: Hz.
+    contact_threshold : float, default 20.0
+        As in :func:`analyze`. Units: N.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``joint_moment (time, joint)`` (N m, proximal on distal, + counter-clockwise),
+        ``joint_force (time, joint, component)`` (N, distal on proximal) and ``residual
+        (time, load)``: the force (x, y) and moment the HAT lacks for its own equations
+        (N, N m).
+
+    Raises
+    ------
+    InputError
+        On bad input, or a trial without force-plate columns.
+
+    Examples
+    --------
+    >>> from inducedgait import example_trial
+    >>> moments = inverse(example_trial(), body_mass=70.0, cutoff=None)
+    >>> moments.joint_moment.dims
+    ('time', 'joint')
+    """
+    leg = _prepare(
+        trial, model, body_mass=body_mass, cutoff=cutoff, contact_threshold=contact_threshold
+    )
+    if leg.trial.grf is None:
+        raise InputError("inverse dynamics needs grf_x, grf_y, cop_x, cop_y", file=leg.trial.source)
+    moments, forces, residual = leg.inverse_dynamics()
+    joints = [joint.name for joint in leg.body.joints]
+    return xr.Dataset(
+        {
+            "joint_moment": _variable(
+                ("time", "joint"), moments, "N m", "joint moment, proximal on distal"
+            ),
+            "joint_force": _variable(
+                ("time", "joint", "component"), forces, "N", "joint force, distal on proximal"
+            ),
+            "residual": _variable(
+                ("time", "load"), residual, "N, N m", "force and moment the HAT lacks"
+            ),
+        },
+        coords={
+            "time": _variable(("time",), leg.trial.time, "s", "time"),
+            "joint": joints,
+            "component": ["x", "y"],
+            "load": ["fx", "fy", "moment"],
+        },
+        attrs={"trial": leg.trial.source, "notes": list(leg.notes)},
+    )
+
+
+def inverse_table(result: xr.Dataset) -> pd.DataFrame:
+    """The tidy ``joint_moments.csv`` (``time, joint, moment, fx, fy``) of :func:`inverse`.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`inverse`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per frame × joint. Units: s, N m, N.
+
+    Examples
+    --------
+    >>> from inducedgait import example_trial
+    >>> inverse_table(inverse(example_trial(), body_mass=70.0)).columns.tolist()
+    ['time', 'joint', 'moment', 'fx', 'fy']
+    """
+    force = result["joint_force"]
+    frame = xr.Dataset(
+        {
+            "moment": result["joint_moment"],
+            "fx": force.sel(component="x", drop=True),
+            "fy": force.sel(component="y", drop=True),
+        }
+    ).to_dataframe()
+    return frame.reset_index()[["time", "joint", "moment", "fx", "fy"]]

@@ -62,7 +62,7 @@ def write_csv_atomic(frame: pd.DataFrame, path: str | os.PathLike[str]) -> None:
     """
     name = str(path)
     target = Path(path)
-    if not target.name or name.endswith(("/", os.sep)):
+    if target.name in ("", "..") or name.endswith(("/", os.sep)):
         raise InputError("is not a file name", file=name)
     write_tables_atomic({target.name: frame}, target.parent)
 

@@ -127,9 +127,7 @@ def trial_from_frame(frame: pd.DataFrame, *, source: str) -> Trial:
     names = [str(name) for name in frame.columns]
     _check_names(names, frame, source)
     present = {
-        group: columns
-        for group, columns in _GROUPS.items()
-        if _check_group(group, columns, names, source)
+        group: columns for group, columns in _GROUPS.items() if _check_group(columns, names, source)
     }
     if "cop" in present and "grf" not in present and "contact" not in present:
         raise InputError(
@@ -202,7 +200,7 @@ def _check_names(names: list[str], frame: pd.DataFrame, source: str) -> None:
     )
 
 
-def _check_group(group: str, columns: tuple[str, ...], names: list[str], source: str) -> bool:
+def _check_group(columns: tuple[str, ...], names: list[str], source: str) -> bool:
     """Whether an optional column group is present; raise if it is present only in part."""
     found = [name for name in columns if name in names]
     if found and len(found) < len(columns):

@@ -1,0 +1,148 @@
+"""The paper's two self-checks (Hof & Otten 2005, §4.1), on any trial.
+
+(a) **Ground reaction force**: the model, driven by the inverse-dynamics joint moments (with
+gravity, the velocity terms and the other leg), predicts the ground reaction — the ``total``
+source's ``ground`` force — which should match the measured one; the paper finds < 10 N except
+in the ~100 ms after heel strike.
+
+(b) **Power**: the power of the joint moments, ``Σ M_joint (ω_distal − ω_proximal)``, should
+equal the power their induced accelerations deliver to the segments, ``Σ (m a·v + I α ω)``, when
+the ground does no work (the foot truly pivots about the CoP; on a treadmill, in the belt's
+frame); the paper finds ≤ 20 W.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+__all__ = ["VALIDATION_COLUMNS", "validation_summary", "validation_table"]
+
+#: Columns of ``validation.csv`` (DESIGN §2).
+VALIDATION_COLUMNS = (
+    "time",
+    "grf_x_measured",
+    "grf_y_measured",
+    "grf_x_model",
+    "grf_y_model",
+    "p_muscle",
+    "p_segments",
+)
+
+#: The paper leaves out this long a time after heel strike. Units: s.
+AFTER_HEEL_STRIKE = 0.1
+
+
+def validation_table(result: xr.Dataset) -> pd.DataFrame:
+    """Measured vs model ground reaction and muscle vs segment power, frame by frame.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`inducedgait.analyze` of a trial with a force plate.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``time`` (s), ``grf_x_measured, grf_y_measured, grf_x_model, grf_y_model`` (N; the
+        model's is 0 where the foot is free) and ``p_muscle, p_segments`` (W) over the analysed
+        leg's joint moments.
+
+    Examples
+    --------
+    >>> from inducedgait import analyze, example_trial
+    >>> table = validation_table(analyze(example_trial(), body_mass=70.0, cutoff=None))
+    >>> float((table.grf_y_model - table.grf_y_measured).abs().max()) < 1.0
+    True
+    """
+    joints = [str(j) for j in result.joint.values if str(j) in result.source.values]
+    model = result["reaction_force"].sel(source="total", joint="ground")
+    measured = result["grf_measured"]
+    segments = (result["power_linear"] + result["power_angular"]).sel(source=joints)
+    return pd.DataFrame(
+        {
+            "time": result["time"].values,
+            "grf_x_measured": measured.sel(component="x").values,
+            "grf_y_measured": measured.sel(component="y").values,
+            "grf_x_model": model.sel(component="x").values,
+            "grf_y_model": model.sel(component="y").values,
+            "p_muscle": result["joint_power"].sel(joint=joints).sum("joint").values,
+            "p_segments": segments.sum(["source", "segment"]).values,
+        },
+        columns=list(VALIDATION_COLUMNS),
+    )
+
+
+def _stances(contact: np.ndarray) -> list[tuple[int, int]]:
+    """(first, last + 1) frame of every run of contact."""
+    edges = np.diff(np.concatenate([[0], contact.astype(int), [0]]))
+    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True))
+
+
+def validation_summary(result: xr.Dataset, table: pd.DataFrame) -> pd.DataFrame:
+    """RMS and largest errors per stance, whole and without the first 100 ms after heel strike.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`inducedgait.analyze` (its ``contact``).
+    table : pandas.DataFrame
+        From :func:`validation_table`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``part, start, end`` (s; ``start`` is NaN where the stance began before the
+        record), ``n_frames``, ``grf_rms_x, grf_max_x, grf_rms_y, grf_max_y`` (N, model −
+        measured) and ``power_rms, power_max`` (W, segments − muscles). Rows: per stance
+        ``stance`` (every stance frame) and ``stance after 100 ms`` (without the frames within
+        100 ms of heel strike), then ``trial``: GRF over every stance frame, power over every
+        frame.
+
+    Examples
+    --------
+    >>> from inducedgait import analyze, example_trial
+    >>> result = analyze(example_trial(), body_mass=70.0, cutoff=None)
+    >>> summary = validation_summary(result, validation_table(result))
+    >>> summary.part.tolist()
+    ['stance', 'stance after 100 ms', 'trial']
+    """
+    time = table["time"].to_numpy()
+    grf_x = (table["grf_x_model"] - table["grf_x_measured"]).to_numpy()
+    grf_y = (table["grf_y_model"] - table["grf_y_measured"]).to_numpy()
+    power = (table["p_segments"] - table["p_muscle"]).to_numpy()
+    contact = result["contact"].values
+
+    def row(part: str, start: float, frames: np.ndarray, grf_frames: np.ndarray) -> dict:
+        def rms(values: np.ndarray) -> float:
+            return float(np.sqrt(np.mean(values**2))) if values.size else np.nan
+
+        def largest(values: np.ndarray) -> float:
+            return float(np.max(np.abs(values))) if values.size else np.nan
+
+        return {
+            "part": part,
+            "start": start,
+            "end": float(time[frames[-1]]),
+            "n_frames": int(frames.size),
+            "grf_rms_x": rms(grf_x[grf_frames]),
+            "grf_max_x": largest(grf_x[grf_frames]),
+            "grf_rms_y": rms(grf_y[grf_frames]),
+            "grf_max_y": largest(grf_y[grf_frames]),
+            "power_rms": rms(power[frames]),
+            "power_max": largest(power[frames]),
+        }
+
+    rows = []
+    for first, last in _stances(contact):
+        cut = first == 0
+        start = np.nan if cut else float(time[first])
+        frames = np.arange(first, last)
+        rows.append(row("stance", start, frames, frames))
+        later = frames if cut else frames[time[frames] >= start + AFTER_HEEL_STRIKE]
+        if later.size:
+            rows.append(row("stance after 100 ms", start, later, later))
+    every = np.arange(time.size)
+    rows.append(row("trial", float(time[0]), every, np.flatnonzero(contact)))
+    return pd.DataFrame(rows)
