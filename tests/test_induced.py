@@ -7,7 +7,7 @@ forward-dynamics problem of the oracle: gravity alone (q̇ = 0), velocity alone 
 moment alone (q̇ = 0, g = 0).
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pytest
@@ -17,7 +17,7 @@ from numpy.testing import assert_allclose
 
 from inducedgait.equations import assemble_system, constraints
 from inducedgait.induced import Induced, induced_accelerations, solve, source_loads
-from inducedgait.model import Model, one_leg_model
+from inducedgait.model import Contact, Model, one_leg_model
 from inducedgait.power import segment_power
 
 from .oracle import SEGMENTS, Chain, forward_dynamics, random_chain, random_state
@@ -131,7 +131,7 @@ def test_the_sources_add_up_to_the_solution_for_all_of_them_at_once(base, seed):
         example.model,
         constraint,
         load[:, :, :-1].sum(axis=2, keepdims=True),
-        gamma[:, :, :-1].sum(axis=2, keepdims=True),
+        gamma[:, :-1].sum(axis=1, keepdims=True),
     )
     x = np.linalg.solve(A, c)[0, :, 0]
     # Linearity: the sum of the separately solved sources equals the joint solution, to the
@@ -199,7 +199,7 @@ def test_batched_frames_equal_a_loop_over_single_frames_and_the_dense_system(see
         acceleration.transpose(3, 0, 1, 2).reshape(6, 8, -1), x[:, 8:16], rtol=1e-9, atol=1e-9
     )
     assert_allclose(alpha.transpose(2, 0, 1), x[:, 16:], rtol=1e-9, atol=1e-9)
-    assert_allclose(force.transpose(3, 0, 1, 2).reshape(6, 8, -1), x[:, :8], rtol=1e-9, atol=1e-7)
+    assert_allclose(force.transpose(2, 0, 1), x[:, :8], rtol=1e-9, atol=1e-7)
 
 
 def test_inactive_contact_rows_give_zero_ground_force_and_a_free_fall():
@@ -271,3 +271,57 @@ def test_power_identity_for_a_chain_pivoting_about_the_cop(seed):
         scale = max(np.abs(p_linear[0, i]).max(), np.abs(p_angular[0, i]).max(), 1.0)
         # The issue's bound: 1e-8 relative to the segment powers that are summed.
         assert_allclose(total[i], value, rtol=1e-8, atol=1e-8 * scale)
+
+
+@given(seed=seeds)
+def test_a_weld_holds_the_foot_like_an_infinitely_heavy_foot_in_the_oracle(seed):
+    rng = np.random.default_rng(seed)
+    chain = random_chain(rng)
+    q, qdot, pin = random_state(rng, "pinned")
+    qdot[0] = 0.0  # a welded foot does not turn
+    moments = rng.uniform(-150.0, 150.0, size=3)
+    # The oracle's foot, hinged at its own CoM (where its weight has no lever) and 1e12 times
+    # heavier: it stays put, as if welded.
+    foot_com = forward_dynamics(chain, "pinned", q, qdot, pin=pin)["com"][0]
+    pin = (chain.com["foot"], chain.com_offset["foot"], *foot_com)
+    heavy = Chain(
+        length=chain.length,
+        mass={**chain.mass, "foot": chain.mass["foot"] * 1e12},
+        inertia={**chain.inertia, "foot": chain.inertia["foot"] * 1e12},
+        com=chain.com,
+        com_offset=chain.com_offset,
+    )
+    expected = forward_dynamics(heavy, "pinned", q, qdot, moments=moments, pin=pin)
+    model = model_of(chain)
+    welded = replace(model, contacts=(Contact("ground", "foot", weld=True),))
+    points = expected["points"]
+    result = induced_accelerations(
+        welded,
+        expected["com"][None],
+        expected["omega"][None],
+        np.array([[points["ankle"], points["knee"], points["hip"]]]),
+        expected["com"][None, :1],
+        np.array([[True]]),
+        moments[None],
+    )
+    total = result.sources.index("total")
+    # The rest of the chain moves as on the heavy foot; the foot's own acceleration is zero
+    # (the oracle's is 1e-12 of the others'), the tolerance as in assert_close.
+    assert_close(result.acceleration[0, total, 1:], expected["com_acceleration"][1:])
+    assert_close(result.angular_acceleration[0, total], expected["alpha"])
+    assert_allclose(result.acceleration[0, total, 0], 0.0, atol=1e-9)
+    # The force of the foot on the shank is the same as on the heavy foot; with it, Newton and
+    # Euler for the (real, light) foot give the weld's force and moment.
+    ankle = _ankle_force(chain, expected)
+    assert_close(result.force[0, total, 0], ankle)
+    assert_close(result.force[0, total, 3], ankle + chain.mass["foot"] * np.array([0.0, GRAVITY]))
+    lever = points["ankle"] - expected["com"][0]
+    weld_moment = lever[0] * ankle[1] - lever[1] * ankle[0] - moments[0]
+    assert_close(result.moment[0, total, 3], weld_moment)
+
+
+def _ankle_force(chain, state):
+    """Force of the foot on the shank from Newton on the shank, thigh and HAT (oracle)."""
+    mass = np.array([chain.mass[name] for name in SEGMENTS])
+    pull = mass[1:, None] * (state["com_acceleration"][1:] - [0.0, -GRAVITY])
+    return pull.sum(axis=0)

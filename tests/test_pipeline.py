@@ -257,3 +257,51 @@ def test_validate_on_the_shared_trial_is_near_the_paper(shared_data):
     # power check 11 W RMS in the belt frame (paper: ≤ 20 W). Bounds leave a margin of ~2.
     assert (later["grf_rms_y"] < 10.0).all()
     assert summary.loc["trial", "power_rms"] < 20.0
+
+
+@pytest.mark.parametrize("contact", ["cop", "weld"])
+def test_on_a_foot_at_rest_the_cop_pin_and_the_weld_reproduce_the_motion(trial, contact):
+    # The ground holds the foot with the measured force at the CoP: a pin there, or a weld
+    # (force and moment), reproduces the measured motion (spline accuracy, as above).
+    result = analyze(trial, body_mass=BODY_MASS, cutoff=None, contact=contact)
+    assert result.attrs["contact_model"] == contact
+    total = result.sel(source="total")
+    assert_allclose(total.acceleration, result.com_acceleration, atol=1e-3)
+    assert_allclose(total.reaction_force.sel(joint="ground"), result.grf_measured, atol=0.5)
+    if contact == "weld":
+        # The weld's moment about the foot's CoM is that of the measured GRF at the CoP.
+        lever = result.cop - result.com.sel(segment="foot")
+        grf = result.grf_measured
+        expected = lever.sel(component="x") * grf.sel(component="y") - lever.sel(
+            component="y"
+        ) * grf.sel(component="x")
+        assert_allclose(total.reaction_moment.sel(joint="ground"), expected, atol=0.05)
+    else:
+        assert_allclose(total.reaction_moment, 0.0, atol=0)
+
+
+@pytest.mark.parametrize("contact", ["ankle", "mtp"])
+def test_a_pin_at_a_foot_point_holds_that_point_only(trial, contact):
+    # A pin transmits no moment: away from the CoP it lets the foot turn about the pinned point,
+    # whose induced acceleration is zero while the foot's CoM accelerates.
+    result = analyze(trial, body_mass=BODY_MASS, cutoff=None, contact=contact)
+    total = result.sel(source="total", segment="foot")
+    lever = (result.point_position.sel(point=contact) - result.com.sel(segment="foot")).values
+    alpha = total.angular_acceleration.values[:, None]
+    omega = result.angular_velocity.sel(segment="foot").values[:, None]
+    perp = np.stack([-lever[:, 1], lever[:, 0]], axis=1)
+    point = total.acceleration.values + alpha * perp - omega**2 * lever
+    assert_allclose(point, 0.0, atol=1e-9)
+    assert float(abs(total.acceleration).max()) > 1.0
+
+
+def test_without_contact_the_chain_falls(trial):
+    free = analyze(trial, body_mass=BODY_MASS, contact="free")
+    assert_allclose(free.reaction_force.sel(joint="ground"), 0.0, atol=0)
+    gravity = free.acceleration.sel(source="gravity", component="y")
+    assert_allclose(gravity, -9.81, atol=1e-9)
+
+
+def test_an_unknown_contact_model_is_refused(trial):
+    with pytest.raises(InputError, match="contact model"):
+        analyze(trial, body_mass=BODY_MASS, contact="glue")

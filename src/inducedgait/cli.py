@@ -14,13 +14,18 @@ import sys
 from collections.abc import Sequence
 from typing import NoReturn
 
+import pandas as pd
+
 from .errors import InducedGaitError
 from .io.example import EXAMPLE_BODY_MASS, example_trial
 from .io.results import write_tables_atomic
-from .pipeline import analyze, inverse, inverse_table, tables
+from .pipeline import CONTACT_MODELS, analyze, inverse, inverse_table, tables
 from .validation import validation_summary, validation_table
 
 __all__ = ["main"]
+
+#: Contact models that ``validate`` compares (``free`` has no ground reaction to check).
+VALIDATED_CONTACT_MODELS = ("cop", "ankle", "mtp", "weld")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -104,6 +109,13 @@ def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
 
 def _add_leg_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
+        "--contact",
+        choices=CONTACT_MODELS,
+        default="cop",
+        help="foot-ground contact in stance: pin at the CoP (default), at the ankle or mtp, "
+        "a weld, or none",
+    )
+    parser.add_argument(
         "--contralateral",
         metavar="OTHER.csv",
         help="the other leg's trial table (same frames): its hip force and moment become the "
@@ -178,16 +190,27 @@ def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str]]:
         lines = [f"inverse dynamics of {result.sizes['time']} frames of {result.attrs['trial']}"]
         return {"joint_moments.csv": inverse_table(result)}, result.attrs["notes"], lines
     legs = {"contralateral": arguments.contralateral, "belt_speed": arguments.belt_speed}
-    result = analyze(arguments.trial, arguments.model, **_options(arguments), **legs)
+    options = {**_options(arguments), **legs}
+    result = analyze(arguments.trial, arguments.model, **options, contact=arguments.contact)
     lines = [
         f"analysed {result.sizes['time']} frames of {result.attrs['trial']}: {_sources(result)}"
     ]
     if arguments.command == "analyze":
         return tables(result), result.attrs["notes"], lines
-    table = validation_table(result)
-    summary = validation_summary(result, table)
-    lines.append(summary.to_string(index=False, float_format=lambda value: f"{value:.2f}"))
-    written = {"validation.csv": table, "validation_summary.csv": summary}
+    # The paper's checks for every contact model side by side (the chosen one frame by frame).
+    summaries = []
+    for contact in VALIDATED_CONTACT_MODELS:
+        if contact == arguments.contact:
+            other = result
+        else:
+            other = analyze(arguments.trial, arguments.model, **options, contact=contact)
+        summary = validation_summary(other, validation_table(other))
+        summaries.append(summary.assign(contact=contact)[["contact", *summary.columns]])
+    summary = pd.concat(summaries, ignore_index=True)
+    shown = summary[summary.part != "stance"].drop(columns=["end", "n_frames"])
+    lines.append(shown.to_string(index=False, float_format=lambda value: f"{value:.1f}"))
+    lines.append("GRF: N, model - measured; power: W, segments - muscles")
+    written = {"validation.csv": validation_table(result), "validation_summary.csv": summary}
     return written, result.attrs["notes"], lines
 
 

@@ -5,7 +5,7 @@ forces, the segments' CoM and angular accelerations and, in stance, the ground r
 module builds its pieces for every frame of a trial at once (no loop over frames) and, for
 reference and for the paper's layout, the dense ``A`` and ``c``.
 
-Symbols (frames first; ``s`` a segment, ``k`` a constraint = a joint or a contact):
+Symbols (frames first; ``s`` a segment, ``r`` a constraint row):
 
 =========  ============================================  =======  ==========================
 symbol     quantity                                      unit     rows / columns
@@ -15,29 +15,32 @@ symbol     quantity                                      unit     rows / columns
 ``r``      CoM position                                  m
 ``d``      lever: constraint point − CoM of the segment  m
 ``omega``  segment angular velocity                      rad/s
-``a``      CoM acceleration (unknown)                    m/s²     columns ``2 n_k + 2s, +1``
-``alpha``  angular acceleration (unknown)                rad/s²   column ``2 n_k + 2 n_s + s``
-``F``      constraint force (unknown): at a joint, of    N        columns ``2k, 2k+1``
-           the distal on the proximal segment; at a
-           contact, of the ground on the segment
+``F``      constraint force or moment (unknown): at a    N, N m   column ``r``
+           joint, of the distal on the proximal
+           segment; at a contact, of the ground
+``a``      CoM acceleration (unknown)                    m/s²     columns ``n_r + 2s, +1``
+``alpha``  angular acceleration (unknown)                rad/s²   column ``n_r + 2 n_s + s``
 ``f``      applied load on a segment: force (x, y) and   N, N m
            moment about its CoM (gravity, joint
            moments, external loads)
-``gamma``  velocity (centripetal) terms of a constraint  m/s²     rows ``3 n_s + 2k, +1``
+``gamma``  velocity (centripetal) terms of a row         m/s²     row ``3 n_s + r``
 =========  ============================================  =======  ==========================
 
-Unknowns ``x = [F_joints, F_contacts, a, alpha]``; rows: Newton (2 per segment), Euler (1 per
-segment), then two acceleration constraints per joint and per contact. A constraint ``k`` acts on
-segment ``s`` with sign ``sigma`` (+1 on a joint's proximal segment and on a contact's segment,
-−1 on a joint's distal segment). With ``perp(d) = (-d_y, d_x)``:
+Every joint and every pin contact gives two constraint rows (x and y of a point); a weld gives a
+third, rotational row. A row acts on each of its segments with sign ``sigma`` (+1 on a joint's
+proximal segment and on a contact's segment, −1 on a joint's distal segment) and coefficients
+``c = (c_x, c_y, c_alpha)``: ``(1, 0, -d_y)`` for an x row, ``(0, 1, d_x)`` for a y row,
+``(0, 0, 1)`` for a rotational row. Unknowns ``x = [F, a, alpha]``; equations:
 
-* Newton:  ``m_s a_s − Σ_k sigma_ks F_k = f_s``
-* Euler:   ``I_s alpha_s − Σ_k sigma_ks perp(d_ks)·F_k = f_s,moment``
-* constraint: ``Σ_s sigma_ks (a_s + alpha_s perp(d_ks)) = Σ_s sigma_ks omega_s² d_ks = gamma_k``
+* Newton:  ``m_s a_s − Σ_r sigma_rs (c_x, c_y)_rs F_r = f_s``
+* Euler:   ``I_s alpha_s − Σ_r sigma_rs c_alpha,rs F_r = f_s,moment``
+* constraint row ``r``: ``Σ_s sigma_rs (c_x a_x + c_y a_y + c_alpha alpha)_s = gamma_r``,
+  with ``gamma_r = Σ_s sigma_rs omega_s² d_rs`` (x or y component; 0 for a rotational row)
 
-i.e. the joint point has the same acceleration on both its segments, and a contact's point (the
-centre of pressure) has zero acceleration. An inactive contact's rows read ``F_k = 0``. The one-leg
-model in stance gives the paper's 20×20 system (18×18 in swing, with the contact dropped).
+i.e. a joint point has the same acceleration on both its segments, a contact point (the centre
+of pressure) has zero acceleration, a weld also stops the rotation. An inactive contact's rows
+read ``F_r = 0``. The one-leg model in stance gives the paper's 20×20 system (18×18 in swing,
+with the contact dropped).
 
 In block form ``[[-C^T, M], [0, C]]`` with ``M = diag(m, m, I)`` constant: a saddle-point system
 that :mod:`inducedgait.induced` solves through its Schur complement ``C M^-1 C^T``.
@@ -51,24 +54,35 @@ import numpy as np
 
 from .model import Model
 
-__all__ = ["Constraints", "assemble_system", "constraints", "velocity_terms"]
+__all__ = ["ROTATION", "Constraints", "X", "Y", "assemble_system", "constraints", "velocity_terms"]
+
+
+#: Component of a constraint row: a point's x or y acceleration, or a rotation.
+X, Y, ROTATION = 0, 1, 2
 
 
 @dataclass(frozen=True)
 class Constraints:
-    """Which segments each constraint (joints, then contacts) acts on, and the levers.
+    """The constraint rows (joints, then contacts) and the segments they act on.
 
     Parameters
     ----------
-    segment : ndarray of int, shape (n_constraints, 2)
-        The segments a constraint acts on (a contact repeats its segment with zero sign).
-    sign : ndarray, shape (n_constraints, 2, n_frames)
+    segment : ndarray of int, shape (n_rows, 2)
+        The two segments a row acts on; a contact row repeats its segment with zero sign.
+    component : ndarray of int, shape (n_rows,)
+        ``X`` (0), ``Y`` (1) or ``ROTATION`` (2).
+    owner : ndarray of int, shape (n_rows,)
+        The joint (``0 … n_joints-1``) or contact (``n_joints + i``) the row belongs to.
+    sign : ndarray, shape (n_rows, 2, n_frames)
         ``sigma``: +1 proximal/contact segment, −1 distal segment, 0 for an inactive contact
         (and for a contact's unused second end). Units: 1.
-    lever : ndarray, shape (n_constraints, 2, 2, n_frames)
-        ``d`` (x, y): the constraint point minus the CoM of each of its segments. Units: m.
-    active : ndarray of bool, shape (n_constraints, n_frames)
-        False for a contact without ground contact at that frame.
+    lever : ndarray, shape (n_rows, 2, 2, n_frames)
+        ``d`` (x, y): the constraint point minus the CoM of each of its segments (zero for a
+        rotational row). Units: m.
+    active : ndarray of bool, shape (n_rows, n_frames)
+        False for the rows of a contact without ground contact at that frame.
+    n_joint_rows : int
+        Rows before this index belong to joints: their signs are the constants +1 and −1.
 
     Notes
     -----
@@ -81,13 +95,44 @@ class Constraints:
     >>> model = one_leg_model(winter_segments(70.0, dict.fromkeys(WINTER_2009, 0.4)))
     >>> com = np.zeros((1, 4, 2)); points = np.ones((1, 3, 2)); cop = np.ones((1, 1, 2))
     >>> constraints(model, com, points, cop, np.array([[True]])).segment.tolist()
-    [[1, 0], [2, 1], [3, 2], [0, 0]]
+    [[1, 0], [1, 0], [2, 1], [2, 1], [3, 2], [3, 2], [0, 0], [0, 0]]
     """
 
     segment: np.ndarray
+    component: np.ndarray
+    owner: np.ndarray
     sign: np.ndarray
     lever: np.ndarray
     active: np.ndarray
+    n_joint_rows: int
+
+    def coefficients(self, row: int, end: int) -> tuple[int, int, float | np.ndarray]:
+        """``(c_x, c_y, c_alpha)`` of a row on one of its segments (module docstring).
+
+        Parameters
+        ----------
+        row, end : int
+            The row and which of its two segments.
+
+        Returns
+        -------
+        tuple
+            ``c_x, c_y`` (0 or 1) and ``c_alpha``, shape (n_frames,) or 1. Units: 1, 1, m.
+
+        Examples
+        --------
+        >>> from inducedgait.model import WINTER_2009, one_leg_model, winter_segments
+        >>> model = one_leg_model(winter_segments(70.0, dict.fromkeys(WINTER_2009, 0.4)))
+        >>> c = constraints(model, np.zeros((1, 4, 2)), np.ones((1, 3, 2)), np.ones((1, 1, 2)),
+        ...                 np.array([[True]]))
+        >>> c.coefficients(1, 0)[:2], c.coefficients(1, 0)[2].tolist()  # ankle y row, shank
+        ((0, 1), [1.0])
+        """
+        component = int(self.component[row])
+        if component == ROTATION:
+            return 0, 0, 1.0
+        lever = self.lever[row, end]
+        return (1, 0, -lever[1]) if component == X else (0, 1, lever[0])
 
 
 def constraints(
@@ -97,7 +142,7 @@ def constraints(
     contact_position: np.ndarray,
     contact_active: np.ndarray,
 ) -> Constraints:
-    """Find the signs and levers of every joint and contact constraint at every frame.
+    """Find the rows, signs and levers of every joint and contact constraint at every frame.
 
     Parameters
     ----------
@@ -108,14 +153,15 @@ def constraints(
     joint_position : ndarray, shape (n_frames, n_joints, 2)
         Joint centres, in ``model.joints`` order. Units: m.
     contact_position : ndarray, shape (n_frames, n_contacts, 2)
-        Contact points (centre of pressure), finite also where inactive. Units: m.
+        Contact points (centre of pressure; a weld's segment CoM), finite also where inactive.
+        Units: m.
     contact_active : ndarray of bool, shape (n_frames, n_contacts)
         Whether each contact touches the ground.
 
     Returns
     -------
     Constraints
-        Segments, signs, levers and activity of the joints, then the contacts.
+        The rows of the joints, then of the contacts.
 
     Examples
     --------
@@ -123,27 +169,50 @@ def constraints(
     >>> model = one_leg_model(winter_segments(70.0, dict.fromkeys(WINTER_2009, 0.4)))
     >>> c = constraints(model, np.zeros((1, 4, 2)), np.ones((1, 3, 2)), np.ones((1, 1, 2)),
     ...                 np.array([[False]]))
-    >>> c.sign[..., 0].tolist()
-    [[1.0, -1.0], [1.0, -1.0], [1.0, -1.0], [0.0, 0.0]]
+    >>> c.sign[:2, :, 0].tolist(), c.sign[6:, :, 0].tolist()  # ankle rows; inactive contact
+    ([[1.0, -1.0], [1.0, -1.0]], [[0.0, 0.0], [0.0, 0.0]])
     """
     index = model.segment_index
-    pairs = [(index[joint.proximal], index[joint.distal]) for joint in model.joints]
-    pairs += [(index[contact.segment],) * 2 for contact in model.contacts]
-    segment = np.array(pairs, dtype=int).reshape(-1, 2)
     n_frames, n_joints = joint_position.shape[:2]
-    active = np.concatenate(
-        [np.ones((n_joints, n_frames), dtype=bool), np.asarray(contact_active, dtype=bool).T]
-    )
-    sign = np.zeros((len(pairs), 2, n_frames))
-    sign[:n_joints, 0], sign[:n_joints, 1] = 1.0, -1.0
-    sign[n_joints:, 0] = active[n_joints:]
+    segment, component, owner, point_of_row = [], [], [], []
+    for j, joint in enumerate(model.joints):
+        for axis in (X, Y):
+            segment.append((index[joint.proximal], index[joint.distal]))
+            component.append(axis)
+            owner.append(j)
+            point_of_row.append(j)
+    for c, contact in enumerate(model.contacts):
+        for axis in (X, Y, ROTATION) if contact.weld else (X, Y):
+            segment.append((index[contact.segment],) * 2)
+            component.append(axis)
+            owner.append(n_joints + c)
+            point_of_row.append(n_joints + c)
+    segment_array = np.array(segment, dtype=int).reshape(-1, 2)
+    owner_array = np.array(owner, dtype=int)
+    n_joint_rows = 2 * n_joints
+    contact = np.asarray(contact_active, dtype=bool).T
+    active = np.ones((len(segment), n_frames), dtype=bool)
+    active[n_joint_rows:] = contact[owner_array[n_joint_rows:] - n_joints]
+    sign = np.zeros((len(segment), 2, n_frames))
+    sign[:n_joint_rows, 0], sign[:n_joint_rows, 1] = 1.0, -1.0
+    sign[n_joint_rows:, 0] = active[n_joint_rows:]
     point = np.concatenate([joint_position, contact_position], axis=1).transpose(1, 2, 0)
-    lever = point[:, None] - com.transpose(1, 2, 0)[segment]
-    return Constraints(segment=segment, sign=sign, lever=lever, active=active)
+    lever = point[point_of_row][:, None] - com.transpose(1, 2, 0)[segment_array]
+    component_array = np.array(component, dtype=int)
+    lever[component_array == ROTATION] = 0.0
+    return Constraints(
+        segment=segment_array,
+        component=component_array,
+        owner=owner_array,
+        sign=sign,
+        lever=lever,
+        active=active,
+        n_joint_rows=n_joint_rows,
+    )
 
 
 def velocity_terms(constraint: Constraints, omega: np.ndarray) -> np.ndarray:
-    """Centripetal terms ``gamma_k = Σ_s sigma_ks omega_s² d_ks`` of every constraint.
+    """Centripetal terms ``gamma_r = Σ_s sigma_rs omega_s² d_rs`` of every constraint row.
 
     Parameters
     ----------
@@ -154,8 +223,8 @@ def velocity_terms(constraint: Constraints, omega: np.ndarray) -> np.ndarray:
 
     Returns
     -------
-    ndarray, shape (n_constraints, 2, n_frames)
-        Right-hand side of the acceleration constraints. Units: m/s².
+    ndarray, shape (n_rows, n_frames)
+        Right-hand side of the acceleration constraints (0 for rotational rows). Units: m/s².
 
     Examples
     --------
@@ -163,11 +232,13 @@ def velocity_terms(constraint: Constraints, omega: np.ndarray) -> np.ndarray:
     >>> model = one_leg_model(winter_segments(70.0, dict.fromkeys(WINTER_2009, 0.4)))
     >>> c = constraints(model, np.zeros((1, 4, 2)), np.ones((1, 3, 2)), np.ones((1, 1, 2)),
     ...                 np.array([[True]]))
-    >>> velocity_terms(c, np.array([[2.0, 1.0, 0.0, 0.0]]))[0, :, 0].tolist()  # ankle: 1² - 2²
+    >>> velocity_terms(c, np.array([[2.0, 1.0, 0.0, 0.0]]))[:2, 0].tolist()  # ankle: 1² - 2²
     [-3.0, -3.0]
     """
     weight = constraint.sign * (omega.T**2)[constraint.segment]
-    return np.einsum("kef,keif->kif", weight, constraint.lever)
+    axis = np.minimum(constraint.component, Y)
+    lever = constraint.lever[np.arange(axis.size), :, axis]
+    return np.einsum("ref,ref->rf", weight, lever)
 
 
 def assemble_system(
@@ -184,13 +255,13 @@ def assemble_system(
     load : ndarray, shape (n_segments, 3, n_sources, n_frames)
         Applied force (x, y) and moment about the CoM on each segment, per source, laid out as
         :func:`inducedgait.induced.source_loads` makes it. Units: N, N m.
-    gamma : ndarray, shape (n_constraints, 2, n_sources, n_frames)
+    gamma : ndarray, shape (n_rows, n_sources, n_frames)
         Velocity terms per source (see :func:`velocity_terms`). Units: m/s².
 
     Returns
     -------
     A : ndarray, shape (n_frames, n, n)
-        ``n = 3 n_segments + 2 n_constraints``; inactive contacts have the row ``F = 0``.
+        ``n = 3 n_segments + n_rows``; inactive contacts have the row ``F = 0``.
         Units: kg, kg m, kg m² (mass and inertia columns), 1 and m (force columns).
     c : ndarray, shape (n_frames, n, n_sources)
         Right-hand sides. Units: N, N m (Newton and Euler rows), m/s² (constraint rows).
@@ -206,43 +277,41 @@ def assemble_system(
     >>> model = one_leg_model(winter_segments(70.0, dict.fromkeys(WINTER_2009, 0.4)))
     >>> c = constraints(model, np.zeros((2, 4, 2)), np.ones((2, 3, 2)), np.ones((2, 1, 2)),
     ...                 np.array([[True], [False]]))
-    >>> A, rhs = assemble_system(model, c, np.zeros((4, 3, 1, 2)), np.zeros((4, 2, 1, 2)))
+    >>> A, rhs = assemble_system(model, c, np.zeros((4, 3, 1, 2)), np.zeros((8, 1, 2)))
     >>> A.shape, rhs.shape
     ((2, 20, 20), (2, 20, 1))
     """
     load = load.transpose(3, 0, 1, 2)
-    gamma = gamma.transpose(3, 0, 1, 2)
     n_frames, n_segments = load.shape[:2]
-    n_constraints = constraint.segment.shape[0]
-    n_force = 2 * n_constraints
-    n = n_force + 3 * n_segments
+    n_rows = constraint.segment.shape[0]
+    n = n_rows + 3 * n_segments
     mass = np.array([segment.mass for segment in model.segments])
     inertia = np.array([segment.inertia for segment in model.segments])
     A = np.zeros((n_frames, n, n))
     c = np.zeros((n_frames, n, load.shape[-1]))
     newton = np.arange(2 * n_segments)
     euler = 2 * n_segments + np.arange(n_segments)
-    acceleration_column = n_force + newton
-    alpha_column = n_force + 2 * n_segments + np.arange(n_segments)
+    acceleration_column = n_rows + newton
+    alpha_column = n_rows + 2 * n_segments + np.arange(n_segments)
     A[:, newton, acceleration_column] = np.repeat(mass, 2)
     A[:, euler, alpha_column] = inertia
     c[:, newton] = load[:, :, :2].reshape(n_frames, 2 * n_segments, -1)
     c[:, euler] = load[:, :, 2]
-    for k in range(n_constraints):
-        rows = 3 * n_segments + 2 * k + np.arange(2)
-        columns = 2 * k + np.arange(2)
+    for r in range(n_rows):
+        row = 3 * n_segments + r
         for end in (0, 1):
-            s = constraint.segment[k, end]
-            sigma = constraint.sign[k, end]
-            lever = constraint.lever[k, end]
-            perp = np.stack([-lever[1], lever[0]], -1)
-            # Newton and Euler rows of segment s receive sigma F_k at the constraint point.
-            A[:, 2 * s + np.arange(2), columns] -= sigma[:, None]
-            A[:, euler[s], columns] -= sigma[:, None] * perp
-            # The constraint rows: sigma (a_s + alpha_s perp(d)).
-            A[:, rows, acceleration_column[2 * s + np.arange(2)]] += sigma[:, None]
-            A[:, rows, alpha_column[s]] += sigma[:, None] * perp
-        inactive = ~constraint.active[k]
-        A[:, rows, columns] += inactive[:, None]
-        c[:, rows] = np.where(inactive[:, None, None], 0.0, gamma[:, k])
+            s = constraint.segment[r, end]
+            sigma = constraint.sign[r, end]
+            c_x, c_y, c_alpha = constraint.coefficients(r, end)
+            # Newton and Euler rows of segment s receive sigma c F_r; the constraint row reads
+            # sigma (c_x a_x + c_y a_y + c_alpha alpha) of segment s.
+            for axis, weight in ((0, c_x), (1, c_y)):
+                if weight:
+                    A[:, 2 * s + axis, r] -= sigma
+                    A[:, row, acceleration_column[2 * s + axis]] += sigma
+            A[:, euler[s], r] -= sigma * c_alpha
+            A[:, row, alpha_column[s]] += sigma * c_alpha
+        inactive = ~constraint.active[r]
+        A[:, row, r] += inactive
+        c[:, row] = np.where(inactive[:, None], 0.0, gamma[r].T)
     return A, c

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .equations import Constraints, constraints, velocity_terms
+from .equations import ROTATION, Constraints, constraints, velocity_terms
 from .errors import SolveError
 from .model import Model
 
@@ -45,11 +45,14 @@ class Induced:
     force : ndarray, shape (n_frames, n_sources, n_joints + n_contacts, 2)
         Joint forces (of the distal on the proximal segment), then contact forces (of the ground
         on the segment). Units: N.
+    moment : ndarray, shape (n_frames, n_sources, n_joints + n_contacts)
+        Reaction moments: a weld's moment of the ground on the segment; zero for pins and
+        joints. Units: N m, + counter-clockwise.
 
     Examples
     --------
     >>> Induced(("gravity",), np.zeros((1, 1, 4, 2)), np.zeros((1, 1, 4)),
-    ...         np.zeros((1, 1, 4, 2))).sources
+    ...         np.zeros((1, 1, 4, 2)), np.zeros((1, 1, 4))).sources
     ('gravity',)
     """
 
@@ -57,6 +60,7 @@ class Induced:
     acceleration: np.ndarray
     angular_acceleration: np.ndarray
     force: np.ndarray
+    moment: np.ndarray
 
 
 def source_loads(
@@ -90,8 +94,8 @@ def source_loads(
         others, solved as one more right-hand side.
     load : ndarray, shape (n_segments, 3, n_sources, n_frames)
         Applied force (x, y) and moment about the CoM. Units: N, N m.
-    gamma : ndarray, shape (n_constraints, 2, n_sources, n_frames)
-        Velocity terms. Units: m/s².
+    gamma : ndarray, shape (n_rows, n_sources, n_frames)
+        Velocity terms of the constraint rows. Units: m/s².
 
     Notes
     -----
@@ -116,10 +120,10 @@ def source_loads(
     joints = [joint.name for joint in model.joints] if moments is not None else []
     sources = ("gravity", "velocity", *joints, *external, "total")
     load = np.zeros((n_segments, 3, len(sources), n_frames))
-    gamma = np.zeros((constraint.segment.shape[0], 2, len(sources), n_frames))
+    gamma = np.zeros((constraint.segment.shape[0], len(sources), n_frames))
     mass = np.array([segment.mass for segment in model.segments])
     load[:, 1, 0] = (-mass * model.gravity)[:, None]
-    gamma[:, :, 1] = velocity_terms(constraint, omega)
+    gamma[:, 1] = velocity_terms(constraint, omega)
     index = model.segment_index
     for i, joint in enumerate(model.joints if moments is not None else ()):
         load[index[joint.distal], 2, 2 + i] += moments[:, i]
@@ -127,12 +131,12 @@ def source_loads(
     for i, extra in enumerate(external.values()):
         load[:, :, 2 + len(joints) + i] = extra.transpose(1, 2, 0)
     load[:, :, -1] = load[:, :, :-1].sum(axis=2)
-    gamma[:, :, -1] = gamma[:, :, :-1].sum(axis=2)
+    gamma[:, -1] = gamma[:, :-1].sum(axis=1)
     return sources, load, gamma
 
 
-def _elimination_order(model: Model) -> list[int]:
-    """Constraint indices (joints, then contacts) from the leaves of the tree to its root."""
+def _elimination_order(model: Model, constraint: Constraints) -> list[int]:
+    """Constraint rows from the leaves of the tree to its root (contacts before joints)."""
     parent = {joint.distal: joint.proximal for joint in model.joints}
 
     def depth(name: str) -> int:
@@ -140,7 +144,10 @@ def _elimination_order(model: Model) -> list[int]:
 
     keys = [(depth(joint.distal), 0) for joint in model.joints]
     keys += [(depth(contact.segment), 1) for contact in model.contacts]
-    return sorted(range(len(keys)), key=lambda k: (-keys[k][0], -keys[k][1], k))
+    return sorted(
+        range(constraint.segment.shape[0]),
+        key=lambda r: (-keys[constraint.owner[r]][0], -keys[constraint.owner[r]][1], r),
+    )
 
 
 def solve(
@@ -156,7 +163,7 @@ def solve(
         From :func:`inducedgait.equations.constraints`.
     load : ndarray, shape (n_segments, 3, n_sources, n_frames)
         Applied forces and moments about the CoM (:func:`source_loads`). Units: N, N m.
-    gamma : ndarray, shape (n_constraints, 2, n_sources, n_frames)
+    gamma : ndarray, shape (n_rows, n_sources, n_frames)
         Velocity terms. Units: m/s².
 
     Returns
@@ -165,8 +172,8 @@ def solve(
         CoM accelerations. Units: m/s².
     angular_acceleration : ndarray, shape (n_segments, n_sources, n_frames)
         Units: rad/s².
-    force : ndarray, shape (n_constraints, 2, n_sources, n_frames)
-        Constraint forces. Units: N.
+    force : ndarray, shape (n_rows, n_sources, n_frames)
+        Constraint forces (x, y rows) and moments (rotational rows). Units: N, N m.
 
     Raises
     ------
@@ -200,47 +207,44 @@ def _solve_in_place(
     """:func:`solve`, overwriting ``load`` and ``gamma`` with the results (views of them)."""
     inverse_mass = 1.0 / np.array([segment.mass for segment in model.segments])
     inverse_inertia = 1.0 / np.array([segment.inertia for segment in model.segments])
-    order = _elimination_order(model)
-    n_joints = len(model.joints)
-    perp_all = np.empty_like(constraint.lever)
-    np.negative(constraint.lever[:, :, 1], out=perp_all[:, :, 0])
-    perp_all[:, :, 1] = constraint.lever[:, :, 0]
-    # Per constraint (in elimination order) and end: segment, sign and perp(lever). A joint's
-    # signs are the constants +1 (proximal) and -1 (distal), kept as numbers so that they fold
-    # into scalar factors; a contact's sign is 1 or 0 (inactive) per frame.
-    ends: list[list[tuple[int, float | np.ndarray, np.ndarray]]] = [
-        [(int(constraint.segment[k, e]), (1.0, -1.0)[e], perp_all[k, e]) for e in range(2)]
-        if k < n_joints
-        else [(int(constraint.segment[k, 0]), constraint.sign[k, 0], perp_all[k, 0])]
-        for k in order
-    ]
+    order = _elimination_order(model, constraint)
+    # Per row (in elimination order) and segment: the segment, its sign and (c_x, c_y,
+    # c_alpha). A joint row's signs are the constants +1 (proximal) and -1 (distal), kept as
+    # numbers so that they fold into scalar factors; a contact's sign is 1 or 0 per frame.
+    ends: list[list[tuple[int, float | np.ndarray, int, int, float | np.ndarray]]] = []
+    for r in order:
+        if r < constraint.n_joint_rows:
+            ends.append(
+                [
+                    (int(constraint.segment[r, e]), (1.0, -1.0)[e], *constraint.coefficients(r, e))
+                    for e in range(2)
+                ]
+            )
+        else:
+            segment = int(constraint.segment[r, 0])
+            ends.append([(segment, constraint.sign[r, 0], *constraint.coefficients(r, 0))])
     # Schur complement S, scalar entries (i >= j) in elimination order, each of shape (n_frames,).
     entries: dict[tuple[int, int], np.ndarray] = {}
-    for bk, ends_k in enumerate(ends):
-        for bl, ends_l in enumerate(ends[: bk + 1]):
-            for s, sigma_k, perp_k in ends_k:
-                for t, sigma_l, perp_l in ends_l:
+    for i, ends_i in enumerate(ends):
+        for j, ends_j in enumerate(ends[: i + 1]):
+            for s, sigma_i, x_i, y_i, alpha_i in ends_i:
+                for t, sigma_j, x_j, y_j, alpha_j in ends_j:
                     if s != t:
                         continue
-                    weight = sigma_k * sigma_l
+                    weight = sigma_i * sigma_j
                     scale = weight if isinstance(weight, float) else 1.0
-                    for a in range(2):
-                        for b in range(2 if bl < bk else a + 1):
-                            value = (scale * inverse_inertia[s] * perp_k[a]) * perp_l[b]
-                            if a == b:
-                                value += scale * inverse_mass[s]
-                            if not isinstance(weight, float):
-                                value *= weight
-                            key = (2 * bk + a, 2 * bl + b)
-                            if key in entries:
-                                entries[key] += value
-                            else:
-                                entries[key] = value
-    for bk, k in enumerate(order):
-        if k >= n_joints:
-            inactive = ~constraint.active[k]
-            for a in range(2):
-                entries[(2 * bk + a, 2 * bk + a)] += inactive
+                    value = (scale * inverse_inertia[s] * alpha_i) * alpha_j
+                    if x_i * x_j + y_i * y_j:
+                        value = value + scale * inverse_mass[s]
+                    if not isinstance(weight, float):
+                        value = value * weight
+                    if (i, j) in entries:
+                        entries[(i, j)] = entries[(i, j)] + value
+                    else:
+                        entries[(i, j)] = value
+    for i, r in enumerate(order):
+        if r >= constraint.n_joint_rows:
+            entries[(i, i)] = entries[(i, i)] + ~constraint.active[r]
 
     # Right-hand side b = gamma - C M^-1 f, computed in place in gamma: each entry is a
     # contiguous (n_sources, n_frames) block, later overwritten by the solution F. M^-1 f is
@@ -248,22 +252,22 @@ def _solve_in_place(
     linear, angular, force = load[:, :2], load[:, 2], gamma
     linear *= inverse_mass[:, None, None, None]
     angular *= inverse_inertia[:, None, None]
-    scratch = np.empty(gamma.shape[2:])
+    scratch = np.empty(gamma.shape[1:])
     rhs: list[np.ndarray] = []
-    for bk, k in enumerate(order):
-        for a in range(2):
-            value = force[k, a]
-            for s, sigma, perp in ends[bk]:
-                np.multiply(perp[a], angular[s], out=scratch)
-                scratch += linear[s, a]
-                if isinstance(sigma, float) and sigma < 0:
-                    value += scratch
-                elif isinstance(sigma, float):
-                    value -= scratch
-                else:
-                    scratch *= sigma
-                    value -= scratch
-            rhs.append(value)
+    for i, r in enumerate(order):
+        value = force[r]
+        for s, sigma, x, y, alpha in ends[i]:
+            np.multiply(alpha, angular[s], out=scratch)
+            if x or y:
+                scratch += linear[s, 0 if x else 1]
+            if isinstance(sigma, float) and sigma < 0:
+                value += scratch
+            elif isinstance(sigma, float):
+                value -= scratch
+            else:
+                scratch *= sigma
+                value -= scratch
+        rhs.append(value)
 
     # Sparse Cholesky S = L L^T with structural zeros skipped, then the two triangular solves.
     n = len(rhs)
@@ -299,14 +303,14 @@ def _solve_in_place(
         rhs[i] *= inverse_diagonal[i]
 
     # Back to accelerations: z = M^-1 (f + C^T F); linear and angular become the result.
-    for bk in range(len(order)):
-        force_x, force_y = rhs[2 * bk], rhs[2 * bk + 1]
-        for s, sigma, perp in ends[bk]:
-            for a, component in enumerate((force_x, force_y)):
-                np.multiply(inverse_mass[s] * sigma, component, out=scratch)
-                linear[s, a] += scratch
-                np.multiply(perp[a] * (inverse_inertia[s] * sigma), component, out=scratch)
-                angular[s] += scratch
+    for i in range(n):
+        solution = rhs[i]
+        for s, sigma, x, y, alpha in ends[i]:
+            if x or y:
+                np.multiply(inverse_mass[s] * sigma, solution, out=scratch)
+                linear[s, 0 if x else 1] += scratch
+            np.multiply(alpha * (inverse_inertia[s] * sigma), solution, out=scratch)
+            angular[s] += scratch
     return linear, angular, force
 
 
@@ -370,7 +374,21 @@ def induced_accelerations(
     """
     constraint = constraints(model, com, joint_position, contact_position, contact_active)
     sources, load, gamma = source_loads(model, constraint, omega, moments, external)
-    acceleration, angular_acceleration, force = (
-        np.moveaxis(x, (-1, -2), (0, 1)) for x in _solve_in_place(model, constraint, load, gamma)
+    linear, angular, rows = _solve_in_place(model, constraint, load, gamma)
+    # Rows back to named reactions: (x, y) forces and rotational moments. Without a weld the
+    # rows are (x, y) pairs in owner order already, and the forces are a view of them.
+    n_owners = len(model.joints) + len(model.contacts)
+    moment = np.zeros((n_owners, *rows.shape[1:]))
+    rotation = constraint.component == ROTATION
+    if rotation.any():
+        moment[constraint.owner[rotation]] = rows[rotation]
+        force = rows[~rotation].reshape(n_owners, 2, *rows.shape[1:])
+    else:
+        force = rows.reshape(n_owners, 2, *rows.shape[1:])
+    return Induced(
+        sources,
+        np.moveaxis(linear, (-1, -2), (0, 1)),
+        np.moveaxis(angular, (-1, -2), (0, 1)),
+        np.moveaxis(force, (-1, -2), (0, 1)),
+        np.moveaxis(moment, (-1, -2), (0, 1)),
     )
-    return Induced(sources, acceleration, angular_acceleration, force)

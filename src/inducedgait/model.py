@@ -143,7 +143,7 @@ class Joint:
 
 @dataclass(frozen=True)
 class Contact:
-    """A point contact of a segment with the ground.
+    """A contact of a segment with the ground: a pin at a point, or a weld.
 
     Parameters
     ----------
@@ -151,20 +151,25 @@ class Contact:
         Contact name, used as the ``joint`` label of its reaction force (``"ground"``).
     segment : str
         The segment in contact (``"foot"``).
+    weld : bool, default False
+        False: a pin — the segment's material point at the contact point (e.g. the centre of
+        pressure) has zero acceleration and a force acts there. True: a weld — that point has
+        zero acceleration and the segment zero angular acceleration; a force and a moment act.
 
     Notes
     -----
-    Where the contact is active the segment's material point at the measured centre of pressure
-    has zero acceleration (DESIGN §1); where it is inactive its force is zero.
+    The contact point is data, given per frame (DESIGN §1: the CoP, a fixed foot point, or
+    for a weld the segment's CoM). Where the contact is inactive its reaction is zero.
 
     Examples
     --------
-    >>> Contact("ground", segment="foot").segment
-    'foot'
+    >>> Contact("ground", segment="foot").weld
+    False
     """
 
     name: str
     segment: str
+    weld: bool = False
 
 
 @dataclass(frozen=True)

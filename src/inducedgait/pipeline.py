@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -27,7 +27,15 @@ from .kinematics import SegmentKinematics, segment_kinematics
 from .model import Model, one_leg_model, winter_segments
 from .power import joint_power, segment_power
 
-__all__ = ["analyze", "inverse", "inverse_table", "load_trial", "resolve_model", "tables"]
+__all__ = [
+    "CONTACT_MODELS",
+    "analyze",
+    "inverse",
+    "inverse_table",
+    "load_trial",
+    "resolve_model",
+    "tables",
+]
 
 TrialLike = str | os.PathLike | pd.DataFrame | Trial
 ModelLike = str | os.PathLike | Model | None
@@ -168,6 +176,11 @@ def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[s
     return active, notes
 
 
+#: Foot–ground contact models (DESIGN §1): CoP pin (the paper's), a pin at a fixed foot point,
+#: a weld, or none.
+CONTACT_MODELS = ("cop", "ankle", "mtp", "weld", "free")
+
+
 @dataclass(frozen=True)
 class _Leg:
     """One measured leg, ready for the core: its trial, model, kinematics and contact."""
@@ -185,6 +198,23 @@ class _Leg:
         if self.trial.grf is None:
             return np.zeros_like(self.contact_position)
         return np.where(self.active[:, None], self.trial.grf, 0.0)[:, None, :]
+
+    def contact_model(self, kind: str) -> tuple[Model, np.ndarray, np.ndarray]:
+        """Model, contact points (n_frames, 1, 2) and activity (n_frames, 1) for a contact model.
+
+        ``cop``: a pin at the measured CoP; ``ankle``, ``mtp``: a pin at that foot point;
+        ``weld``: the foot's CoM and rotation held; ``free``: no contact at all.
+        """
+        if kind not in CONTACT_MODELS:
+            raise InputError(f"unknown contact model {kind!r}; choose {', '.join(CONTACT_MODELS)}")
+        foot = self.body.segment_index[self.body.contacts[0].segment]
+        active = self.active[:, None] & (kind != "free")
+        if kind in ("cop", "free"):
+            return self.body, self.contact_position, active
+        if kind == "weld":
+            welded = tuple(replace(contact, weld=True) for contact in self.body.contacts)
+            return replace(self.body, contacts=welded), self.kinematics.com[:, foot, None], active
+        return self.body, self.kinematics.points[kind][:, None], active
 
     def inverse_dynamics(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Joint moments, joint forces and the HAT's residual from the measured GRF."""
@@ -265,6 +295,7 @@ def analyze(
     contact_threshold: float = 20.0,
     contralateral: TrialLike | None = None,
     belt_speed: float | None = None,
+    contact: str = "cop",
 ) -> xr.Dataset:
     """Induced accelerations, reaction forces and powers of every source (Hof & Otten 2005).
 
@@ -291,6 +322,10 @@ def analyze(
         Treadmill belt speed; powers are computed in the belt's frame (every velocity plus
         ``belt_speed`` forward). ``None`` detects a treadmill from the stance foot moving
         backwards; 0 keeps the lab frame. Units: m/s.
+    contact : {"cop", "ankle", "mtp", "weld", "free"}, default "cop"
+        Foot–ground contact model in stance: a pin at the measured centre of pressure (Hof &
+        Otten 2005), a pin at the ankle or mtp point of the foot, a weld (foot CoM and rotation
+        held), or no contact.
 
     Returns
     -------
@@ -334,16 +369,12 @@ def analyze(
             f"contralateral: hip force and moment of {other.trial.source} by inverse dynamics"
         )
     k = leg.kinematics
+    body, contact_position, active = leg.contact_model(contact)
     induced = induced_accelerations(
-        leg.body,
-        k.com,
-        k.omega,
-        k.joint_position,
-        leg.contact_position,
-        leg.active[:, None],
-        moments,
-        external,
+        body, k.com, k.omega, k.joint_position, contact_position, active, moments, external
     )
+    if contact != "cop":
+        notes.append(f"contact model: {contact} (not the CoP pin)")
     belt, belt_notes = _belt_speed(leg, belt_speed)
     velocity = k.com_velocity + np.array([belt, 0.0])
     mass = np.array([segment.mass for segment in leg.body.segments])
@@ -366,6 +397,7 @@ def analyze(
         contact_threshold=contact_threshold,
     )
     result.attrs["belt_speed"] = belt
+    result.attrs["contact_model"] = contact
     return result
 
 
@@ -455,6 +487,12 @@ def _dataset(
             induced.force,
             "N",
             "induced joint force (distal on proximal) and ground reaction",
+        ),
+        "reaction_moment": _variable(
+            ("time", "source", "joint"),
+            induced.moment,
+            "N m",
+            "induced reaction moment (a weld's ground moment; 0 for pins and joints)",
         ),
         "power_linear": _variable(
             ("time", "source", "segment"), p_linear, "W", "induced linear power m a·v"
