@@ -249,3 +249,18 @@ def test_a_contralateral_trial_with_other_frames_is_one_line(trial_file, tmp_pat
     line = one_error_line(capsys)
     assert "bad.csv" in line and "time" in line
     assert not out.exists()
+
+
+def test_normalise_without_a_gait_cycle_is_one_line(trial_file, tmp_path, capsys):
+    out = tmp_path / "out"
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", "--normalise"]
+    assert main([*arguments, "--out", str(out)]) == 2
+    assert "gait cycle" in one_error_line(capsys)
+    assert not out.exists()
+
+
+def test_start_and_end_choose_the_frames(trial_file, tmp_path):
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", "--start", "1", "--end", "2"]
+    assert main([*arguments, "--out", str(tmp_path)]) == 0
+    power = pd.read_csv(tmp_path / "power.csv")
+    assert (power.time.min(), power.time.max()) == (1.0, 2.0)

@@ -305,3 +305,51 @@ def test_without_contact_the_chain_falls(trial):
 def test_an_unknown_contact_model_is_refused(trial):
     with pytest.raises(InputError, match="contact model"):
         analyze(trial, body_mass=BODY_MASS, contact="glue")
+
+
+def test_half_cycle_needs_a_gait_cycle(trial):
+    with pytest.raises(InputError, match="complete gait cycle"):
+        analyze(trial, body_mass=BODY_MASS, contralateral="half-cycle")
+
+
+def test_half_cycle_stands_in_for_the_other_leg_on_the_shared_trial(shared_data):
+    model = shared_data / "segments_opensim.toml"
+
+    def hat_error(contralateral):
+        result = analyze(shared_data / "right.csv", model, contralateral=contralateral)
+        hat = result.sel(segment="hat")
+        error = hat.acceleration.sel(source="total") - hat.com_acceleration
+        return float(np.sqrt((error**2).mean()))
+
+    # Measured: 0.45 m/s² RMS with the left leg's own data, 0.52 with half a cycle's shift,
+    # 4.9 without either (the HAT then lacks the other leg's support in right swing).
+    measured, shifted, neither = (
+        hat_error(shared_data / "left.csv"),
+        hat_error("half-cycle"),
+        (hat_error(None)),
+    )
+    assert measured < 1.0 and shifted < 1.0 < 4.0 < neither
+
+
+def test_normalise_cycles_on_the_shared_trial(shared_data):
+    from inducedgait.pipeline import normalise_cycles
+
+    result = analyze(shared_data / "right.csv", shared_data / "segments_opensim.toml")
+    cycles = normalise_cycles(result)
+    assert cycles.acceleration.dims[:2] == ("cycle", "cycle_percent")
+    assert cycles.sizes["cycle"] == 1 and cycles.sizes["cycle_percent"] == 101
+    # The right heel strikes of stance_intervals.csv: 0.6182 s and 1.8522 s (600 Hz); ours
+    # from the 60 Hz force lie within one frame.
+    assert_allclose(cycles.attrs["cycles"], [0.6182, 1.8522], atol=1 / 60)
+    # 0 % and 100 % are the values at the heel strikes themselves.
+    start = cycles.attrs["cycles"][0]
+    first = result.joint_moment.interp(time=start)
+    assert_allclose(cycles.joint_moment.isel(cycle=0, cycle_percent=0), first, atol=1e-6)
+
+
+def test_start_and_end_cut_the_trial(trial):
+    cut = analyze(trial, body_mass=BODY_MASS, start=0.5, end=1.5)
+    assert_allclose(cut.time[[0, -1]], [0.5, 1.5])
+    assert cut.sizes["time"] == 101
+    with pytest.raises(InputError, match="at least 4"):
+        analyze(trial, body_mass=BODY_MASS, start=3.99, end=4.0)

@@ -19,7 +19,14 @@ import pandas as pd
 from .errors import InducedGaitError
 from .io.example import EXAMPLE_BODY_MASS, example_trial
 from .io.results import write_tables_atomic
-from .pipeline import CONTACT_MODELS, analyze, inverse, inverse_table, tables
+from .pipeline import (
+    CONTACT_MODELS,
+    analyze,
+    inverse,
+    inverse_table,
+    normalise_cycles,
+    tables,
+)
 from .validation import validation_summary, validation_table
 
 __all__ = ["main"]
@@ -104,6 +111,8 @@ def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
         default=20.0,
         help="vertical force above which the foot is pinned at the CoP (default 20)",
     )
+    parser.add_argument("--start", metavar="S", type=_number, help="analyse from this time on")
+    parser.add_argument("--end", metavar="S", type=_number, help="analyse up to this time")
     parser.add_argument("--out", metavar="DIR", default=out, help=f"output folder (default {out})")
 
 
@@ -117,9 +126,9 @@ def _add_leg_options(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--contralateral",
-        metavar="OTHER.csv",
+        metavar="OTHER.csv|half-cycle",
         help="the other leg's trial table (same frames): its hip force and moment become the "
-        "source 'contralateral'",
+        "source 'contralateral'; 'half-cycle': this leg's own, half a gait cycle later",
     )
     parser.add_argument(
         "--belt-speed",
@@ -142,6 +151,11 @@ def _parser() -> argparse.ArgumentParser:
     )
     _add_trial_options(analyze_parser, out=".")
     _add_leg_options(analyze_parser)
+    analyze_parser.add_argument(
+        "--normalise",
+        action="store_true",
+        help="write the tables on 0-100 %% of each gait cycle (columns cycle, cycle_percent)",
+    )
     inverse_parser = commands.add_parser(
         "inverse",
         help="joint moments and forces by inverse dynamics",
@@ -173,6 +187,8 @@ def _options(arguments: argparse.Namespace) -> dict:
         "body_mass": arguments.body_mass,
         "cutoff": arguments.cutoff,
         "contact_threshold": arguments.contact_threshold,
+        "start": arguments.start,
+        "end": arguments.end,
     }
 
 
@@ -196,6 +212,9 @@ def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str]]:
         f"analysed {result.sizes['time']} frames of {result.attrs['trial']}: {_sources(result)}"
     ]
     if arguments.command == "analyze":
+        if arguments.normalise:
+            result = normalise_cycles(result)
+            lines.append(f"normalised to {result.sizes['cycle']} gait cycle(s)")
         return tables(result), result.attrs["notes"], lines
     # The paper's checks for every contact model side by side (the chosen one frame by frame).
     summaries = []

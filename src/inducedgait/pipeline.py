@@ -17,6 +17,7 @@ import pandas as pd
 import xarray as xr
 
 from .errors import InputError
+from .events import gait_cycles, normalise, stance_events
 from .induced import induced_accelerations
 from .inverse import inverse_dynamics
 from .io import read_trial
@@ -33,6 +34,7 @@ __all__ = [
     "inverse",
     "inverse_table",
     "load_trial",
+    "normalise_cycles",
     "resolve_model",
     "tables",
 ]
@@ -190,6 +192,7 @@ class _Leg:
     kinematics: SegmentKinematics
     active: np.ndarray
     contact_position: np.ndarray
+    contact_threshold: float
     notes: tuple[str, ...]
 
     @property
@@ -230,6 +233,40 @@ class _Leg:
         )
 
 
+def _interval(trial: Trial, start: float | None, end: float | None) -> Trial:
+    """The frames of a trial within [start, end] (s), or all of them."""
+    if start is None and end is None:
+        return trial
+    first = -np.inf if start is None else start
+    last = np.inf if end is None else end
+    for name, value in (("start", start), ("end", end)):
+        if value is not None and not math.isfinite(value):
+            raise InputError(f"{name} must be a number of s, got {value!r}")
+    keep = (trial.time >= first) & (trial.time <= last)
+    if keep.sum() < 4:
+        raise InputError(
+            f"the interval {first:g} … {last:g} s holds {int(keep.sum())} frames; the trial runs "
+            f"{trial.time[0]:g} … {trial.time[-1]:g} s and an analysis needs at least 4",
+            file=trial.source,
+        )
+
+    def cut(values):
+        return None if values is None else values[keep]
+
+    return replace(
+        trial,
+        time=trial.time[keep],
+        points={name: values[keep] for name, values in trial.points.items()},
+        grf=cut(trial.grf),
+        cop=cut(trial.cop),
+        contact=cut(trial.contact),
+        moments=None
+        if trial.moments is None
+        else {name: values[keep] for name, values in trial.moments.items()},
+        notes=(*trial.notes, f"analysed {trial.time[keep][0]:g} … {trial.time[keep][-1]:g} s"),
+    )
+
+
 def _prepare(
     trial: TrialLike,
     model: ModelLike,
@@ -237,8 +274,10 @@ def _prepare(
     body_mass: float | None,
     cutoff: float | None,
     contact_threshold: float,
+    start: float | None = None,
+    end: float | None = None,
 ) -> _Leg:
-    trial = load_trial(trial)
+    trial = _interval(load_trial(trial), start, end)
     body = resolve_model(model, trial, body_mass=body_mass)
     _check_options(trial, cutoff, contact_threshold)
     active, notes = _contact(trial, contact_threshold)
@@ -247,7 +286,15 @@ def _prepare(
     fallback = kinematics.points["ankle"]
     cop = fallback if trial.cop is None else np.nan_to_num(trial.cop)
     contact_position = np.where(active[:, None], cop, fallback)[:, None, :]
-    return _Leg(trial, body, kinematics, active, contact_position, (*trial.notes, *notes))
+    return _Leg(
+        trial,
+        body,
+        kinematics,
+        active,
+        contact_position,
+        contact_threshold,
+        (*trial.notes, *notes),
+    )
 
 
 def _joint_moments(leg: _Leg) -> tuple[np.ndarray | None, list[str]]:
@@ -263,8 +310,27 @@ def _joint_moments(leg: _Leg) -> tuple[np.ndarray | None, list[str]]:
     ]
 
 
+def _hip_load(leg: _Leg, position: np.ndarray, force: np.ndarray, moment: np.ndarray) -> np.ndarray:
+    """Load on the HAT, (n_frames, n_segments, 3), of another thigh at a hip point.
+
+    The thigh pushes on the HAT with ``force`` (distal on proximal) at ``position``; the HAT,
+    proximal, receives ``-moment``.
+    """
+    hip = next(joint for joint in leg.body.joints if joint.name == "hip")
+    s = leg.body.segment_index[hip.proximal]
+    lever = position - leg.kinematics.com[:, s]
+    load = np.zeros((leg.trial.n_frames, len(leg.body.segments), 3))
+    load[:, s, :2] = force
+    load[:, s, 2] = lever[:, 0] * force[:, 1] - lever[:, 1] * force[:, 0] - moment
+    return load
+
+
+def _hip_index(leg: _Leg) -> int:
+    return next(j for j, joint in enumerate(leg.body.joints) if joint.name == "hip")
+
+
 def _contralateral_load(leg: _Leg, other: _Leg) -> np.ndarray:
-    """Load of the other leg's hip on the HAT, (n_frames, n_segments, 3): force and moment."""
+    """Load of the other leg's hip on the HAT, from its inverse dynamics."""
     if other.trial.n_frames != leg.trial.n_frames or not np.allclose(
         other.trial.time, leg.trial.time, rtol=0, atol=1e-6
     ):
@@ -274,16 +340,48 @@ def _contralateral_load(leg: _Leg, other: _Leg) -> np.ndarray:
             column="time",
         )
     moments, forces, _ = other.inverse_dynamics()
-    hip = next(j for j, joint in enumerate(other.body.joints) if joint.name == "hip")
-    root = other.body.joints[hip].proximal
-    s = leg.body.segment_index[root]
-    # The other thigh pushes on the HAT with F at its own hip point; the HAT, proximal, receives -M.
-    lever = other.kinematics.joint_position[:, hip] - leg.kinematics.com[:, s]
-    force = forces[:, hip]
-    load = np.zeros((leg.trial.n_frames, len(leg.body.segments), 3))
-    load[:, s, :2] = force
-    load[:, s, 2] = lever[:, 0] * force[:, 1] - lever[:, 1] * force[:, 0] - moments[:, hip]
-    return load
+    hip = _hip_index(other)
+    position = other.kinematics.joint_position[:, hip]
+    return _hip_load(leg, position, forces[:, hip], moments[:, hip])
+
+
+def heel_strikes(leg: _Leg) -> np.ndarray:
+    """Heel-strike times of the analysed leg (force threshold, else the contact column)."""
+    trial = leg.trial
+    if trial.contact is None and trial.grf is not None:
+        strikes, _ = stance_events(
+            trial.time, vertical_force=trial.grf[:, 1], threshold=leg.contact_threshold
+        )
+    else:
+        strikes, _ = stance_events(trial.time, leg.active)
+    return strikes[np.isfinite(strikes)]
+
+
+def _half_cycle_load(leg: _Leg) -> tuple[np.ndarray, str]:
+    """The other leg's hip load estimated as this leg's own, half a gait cycle later."""
+    cycles = gait_cycles(heel_strikes(leg))
+    if not cycles:
+        raise InputError(
+            "--contralateral half-cycle needs a complete gait cycle (two heel strikes) of the "
+            "analysed leg",
+            file=leg.trial.source,
+        )
+    start, end = cycles[0]
+    period = end - start
+    moments, forces, _ = leg.inverse_dynamics()
+    hip = _hip_index(leg)
+    time = leg.trial.time
+    # The other leg at t does what this one did at t + T/2, folded into the first full cycle.
+    shifted = start + np.mod(time + period / 2 - start, period)
+    force = np.stack([np.interp(shifted, time, forces[:, hip, a]) for a in (0, 1)], axis=1)
+    moment = np.interp(shifted, time, moments[:, hip])
+    load = _hip_load(leg, leg.kinematics.joint_position[:, hip], force, moment)
+    note = (
+        "contralateral: the other leg's hip force and moment estimated as this leg's own, "
+        f"half a gait cycle ({period / 2:.3f} s) later, from the cycle {start:.3f}–{end:.3f} s, "
+        "at this leg's hip point"
+    )
+    return load, note
 
 
 def analyze(
@@ -296,6 +394,8 @@ def analyze(
     contralateral: TrialLike | None = None,
     belt_speed: float | None = None,
     contact: str = "cop",
+    start: float | None = None,
+    end: float | None = None,
 ) -> xr.Dataset:
     """Induced accelerations, reaction forces and powers of every source (Hof & Otten 2005).
 
@@ -317,7 +417,8 @@ def analyze(
     contralateral : str, path, pandas.DataFrame or Trial, optional
         The other leg's trial table (same frames, its own points and force plate). Its hip force
         and moment, from inverse dynamics with the same model's leg segments, act on the HAT
-        at its own hip point and become the source ``contralateral``.
+        at its own hip point and become the source ``contralateral``. ``"half-cycle"``
+        estimates them from this leg's own, shifted by half a gait cycle (Hof & Otten 2005).
     belt_speed : float, optional
         Treadmill belt speed; powers are computed in the belt's frame (every velocity plus
         ``belt_speed`` forward). ``None`` detects a treadmill from the stance foot moving
@@ -326,6 +427,8 @@ def analyze(
         Foot–ground contact model in stance: a pin at the measured centre of pressure (Hof &
         Otten 2005), a pin at the ankle or mtp point of the foot, a weld (foot CoM and rotation
         held), or no contact.
+    start, end : float, optional
+        Analyse only the frames within this interval (both legs). Units: s.
 
     Returns
     -------
@@ -357,11 +460,20 @@ def analyze(
     >>> result.acceleration.dims
     ('time', 'source', 'segment', 'component')
     """
-    options = {"body_mass": body_mass, "cutoff": cutoff, "contact_threshold": contact_threshold}
+    options = {
+        "body_mass": body_mass,
+        "cutoff": cutoff,
+        "contact_threshold": contact_threshold,
+        "start": start,
+        "end": end,
+    }
     leg = _prepare(trial, model, **options)
     moments, notes = _joint_moments(leg)
     external = {}
-    if contralateral is not None:
+    if isinstance(contralateral, str) and contralateral == "half-cycle":
+        external["contralateral"], note = _half_cycle_load(leg)
+        notes.append(note)
+    elif contralateral is not None:
         # The same model for the other leg's segments (Winter's table: scaled to its lengths).
         other = _prepare(contralateral, model, **options)
         external["contralateral"] = _contralateral_load(leg, other)
@@ -605,9 +717,12 @@ def tables(result: xr.Dataset) -> dict[str, pd.DataFrame]:
     ['time', 'source', 'joint', 'fx', 'fy']
     """
 
+    # A time-normalised result (normalise_cycles) has cycle and cycle_percent instead of time.
+    index = ["cycle", "cycle_percent"] if "cycle_percent" in result.dims else ["time"]
+
     def tidy(variables: dict[str, xr.DataArray], columns: list[str]) -> pd.DataFrame:
         frame = xr.Dataset(variables).to_dataframe().reset_index()
-        return frame[columns]
+        return frame[[*index, *columns]]
 
     x, y = {"component": "x"}, {"component": "y"}
     acceleration = result["acceleration"]
@@ -619,17 +734,81 @@ def tables(result: xr.Dataset) -> dict[str, pd.DataFrame]:
                 "ay": acceleration.sel(y, drop=True),
                 "alpha": result["angular_acceleration"],
             },
-            ["time", "source", "segment", "ax", "ay", "alpha"],
+            ["source", "segment", "ax", "ay", "alpha"],
         ),
         "reactions.csv": tidy(
             {"fx": force.sel(x, drop=True), "fy": force.sel(y, drop=True)},
-            ["time", "source", "joint", "fx", "fy"],
+            ["source", "joint", "fx", "fy"],
         ),
         "power.csv": tidy(
             {"p_linear": result["power_linear"], "p_angular": result["power_angular"]},
-            ["time", "source", "segment", "p_linear", "p_angular"],
+            ["source", "segment", "p_linear", "p_angular"],
         ),
     }
+
+
+def normalise_cycles(result: xr.Dataset, *, n_samples: int = 101) -> xr.Dataset:
+    """Every time series of an :func:`analyze` result on 0–100 % of each gait cycle.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`analyze`.
+    n_samples : int, default 101
+        Samples per cycle (101: every 1 %).
+
+    Returns
+    -------
+    xarray.Dataset
+        The same variables with ``time`` replaced by ``cycle`` (1, 2, …: from each heel strike
+        of the analysed foot to the next) and ``cycle_percent`` (0 … 100); linear interpolation
+        (:func:`inducedgait.events.normalise`). ``attrs["cycles"]`` holds the cycles' start and
+        end times (s).
+
+    Raises
+    ------
+    InputError
+        If the trial has no complete gait cycle (two heel strikes of the analysed foot).
+
+    Examples
+    --------
+    >>> from inducedgait import example_trial
+    >>> normalise_cycles(analyze(example_trial(), body_mass=70.0))
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.InputError: <DataFrame>: no complete gait cycle (two heel strikes ...
+    """
+    time = result["time"].values
+    grf = result["grf_measured"].sel(component="y").values
+    if np.isfinite(grf).all():
+        strikes, _ = stance_events(
+            time, vertical_force=grf, threshold=result.attrs["contact_threshold"]
+        )
+    else:
+        strikes, _ = stance_events(time, result["contact"].values)
+    cycles = gait_cycles(strikes[np.isfinite(strikes)])
+    if not cycles:
+        raise InputError(
+            "no complete gait cycle (two heel strikes of the analysed foot) to normalise",
+            file=result.attrs["trial"],
+        )
+    percent = np.linspace(0.0, 100.0, n_samples)
+    variables = {}
+    for name, variable in result.data_vars.items():
+        if "time" not in variable.dims:
+            variables[name] = variable
+            continue
+        values = variable.transpose("time", ...).values.astype(float)
+        stacked = np.stack(
+            [normalise(time, values, a, b, n_samples=n_samples)[1] for a, b in cycles]
+        )
+        dims = ("cycle", "cycle_percent", *[d for d in variable.dims if d != "time"])
+        variables[name] = xr.Variable(dims, stacked, attrs=variable.attrs)
+    coords = {name: coord for name, coord in result.coords.items() if "time" not in coord.dims}
+    coords["cycle"] = np.arange(1, len(cycles) + 1)
+    coords["cycle_percent"] = _variable(("cycle_percent",), percent, "%", "percent of gait cycle")
+    attrs = {**result.attrs, "cycles": [value for cycle in cycles for value in cycle]}
+    return xr.Dataset(variables, coords=coords, attrs=attrs)
 
 
 def inverse(
@@ -639,6 +818,8 @@ def inverse(
     body_mass: float | None = None,
     cutoff: float | None = 6.0,
     contact_threshold: float = 20.0,
+    start: float | None = None,
+    end: float | None = None,
 ) -> xr.Dataset:
     """Joint moments and forces by inverse dynamics with the measured ground reaction.
 
@@ -654,6 +835,8 @@ def inverse(
         As in :func:`analyze`. Units: Hz.
     contact_threshold : float, default 20.0
         As in :func:`analyze`. Units: N.
+    start, end : float, optional
+        As in :func:`analyze`. Units: s.
 
     Returns
     -------
@@ -676,7 +859,13 @@ def inverse(
     ('time', 'joint')
     """
     leg = _prepare(
-        trial, model, body_mass=body_mass, cutoff=cutoff, contact_threshold=contact_threshold
+        trial,
+        model,
+        body_mass=body_mass,
+        cutoff=cutoff,
+        contact_threshold=contact_threshold,
+        start=start,
+        end=end,
     )
     if leg.trial.grf is None:
         raise InputError("inverse dynamics needs grf_x, grf_y, cop_x, cop_y", file=leg.trial.source)
