@@ -325,3 +325,131 @@ def _ankle_force(chain, state):
     mass = np.array([chain.mass[name] for name in SEGMENTS])
     pull = mass[1:, None] * (state["com_acceleration"][1:] - [0.0, -GRAVITY])
     return pull.sum(axis=0)
+
+
+def bilateral_of(chain):
+    from inducedgait.model import bilateral_model
+
+    def leg(suffix):
+        names = {"foot": "foot" + suffix, "shank": "shank" + suffix, "thigh": "thigh" + suffix}
+        names["hat"] = "hat"
+        return one_leg_model(
+            {
+                one: (chain.mass[two], chain.com[two], chain.inertia[two], chain.com_offset[two])
+                for one, two in names.items()
+            },
+            gravity=GRAVITY,
+        )
+
+    return bilateral_model(leg(""), leg("_l"))
+
+
+@pytest.mark.parametrize("feet", [(), ("foot",), ("foot_l",), ("foot", "foot_l")])
+@given(seed=seeds)
+def test_two_legged_model_matches_the_closed_chain_in_generalized_coordinates(feet, seed):
+    from .oracle_bilateral import forward_dynamics as bilateral_dynamics
+    from .oracle_bilateral import random_chain as random_bilateral_chain
+    from .oracle_bilateral import random_state as random_bilateral_state
+
+    rng = np.random.default_rng(seed)
+    chain = random_bilateral_chain(rng)
+    q, qdot, pins = random_bilateral_state(rng, chain, pins=feet)
+    moments = rng.uniform(-150.0, 150.0, size=6)
+    full = bilateral_dynamics(chain, q, qdot, moments=moments, gravity=GRAVITY, pins=pins)
+    points = full["points"]
+    names = ("ankle", "knee", "hip", "ankle_l", "knee_l", "hip_l")
+    contact = np.array([[points["ankle"], points["ankle_l"]]])
+    active = np.array([["foot" in pins, "foot_l" in pins]])
+    for i, foot in enumerate(("foot", "foot_l")):
+        if foot in pins:
+            contact[0, i] = pins[foot][2:]
+    result = induced_accelerations(
+        bilateral_of(chain),
+        full["com"][None],
+        full["omega"][None],
+        np.array([[points[name] for name in names]]),
+        contact,
+        active,
+        moments[None],
+    )
+    # Double support closes the chain (two pins, 5 degrees of freedom): same bound as above.
+    total = result.sources.index("total")
+    assert_close(result.acceleration[0, total], full["com_acceleration"])
+    assert_close(result.angular_acceleration[0, total], full["alpha"])
+    for i, foot in enumerate(("foot", "foot_l")):
+        assert_close(result.force[0, total, 6 + i], full["pin_force"][foot])
+    # Each joint moment alone, against the oracle driven by that moment alone.
+    for j, name in enumerate(names):
+        alone = np.zeros(6)
+        alone[j] = moments[j]
+        single = bilateral_dynamics(chain, q, 0 * qdot, moments=alone, gravity=0.0, pins=pins)
+        i = result.sources.index(name)
+        assert_close(result.acceleration[0, i], single["com_acceleration"])
+
+
+@given(seed=seeds)
+def test_in_single_support_one_leg_with_the_swing_legs_hip_load_equals_two_legs(seed):
+    from inducedgait.inverse import inverse_dynamics
+
+    from .oracle_bilateral import forward_dynamics as bilateral_dynamics
+    from .oracle_bilateral import random_chain as random_bilateral_chain
+    from .oracle_bilateral import random_state as random_bilateral_state
+
+    rng = np.random.default_rng(seed)
+    chain = random_bilateral_chain(rng)
+    q, qdot, pins = random_bilateral_state(rng, chain, pins=("foot",))
+    moments = rng.uniform(-150.0, 150.0, size=6)
+    truth = bilateral_dynamics(chain, q, qdot, moments=moments, gravity=GRAVITY, pins=pins)
+    points = truth["points"]
+    two = bilateral_of(chain)
+    names = ("ankle", "knee", "hip", "ankle_l", "knee_l", "hip_l")
+    both = induced_accelerations(
+        two,
+        truth["com"][None],
+        truth["omega"][None],
+        np.array([[points[name] for name in names]]),
+        np.array([[pins["foot"][2:], points["ankle_l"]]]),
+        np.array([[True, False]]),
+        moments[None],
+    )
+    # The swing leg's hip force and moment by inverse dynamics from its (true) motion ...
+    swing = one_leg_model(
+        {
+            one: (chain.mass[two_], chain.com[two_], chain.inertia[two_], chain.com_offset[two_])
+            for one, two_ in (("foot", "foot_l"), ("shank", "shank_l"), ("thigh", "thigh_l"))
+        }
+        | {"hat": (chain.mass["hat"], chain.com["hat"], chain.inertia["hat"], 0.0)},
+        gravity=GRAVITY,
+    )
+    left = [4, 5, 6, 3]  # foot_l, shank_l, thigh_l, hat in SEGMENTS of the oracle
+    moment, force, _ = inverse_dynamics(
+        swing,
+        truth["com"][None, left],
+        truth["com_acceleration"][None, left],
+        truth["alpha"][None, left],
+        np.array([[points["ankle_l"], points["knee_l"], points["hip_l"]]]),
+        np.zeros((1, 1, 2)),
+        points["ankle_l"][None, None],
+    )
+    # ... put on the HAT of the one-leg model at the left hip point (the HAT receives -M).
+    lever = points["hip_l"] - truth["com"][3]
+    load = np.zeros((1, 4, 3))
+    load[0, 3, :2] = force[0, 2]
+    load[0, 3, 2] = lever[0] * force[0, 2, 1] - lever[1] * force[0, 2, 0] - moment[0, 2]
+    one = induced_accelerations(
+        Model(two.segments[:4], two.joints[:3], two.contacts[:1], gravity=GRAVITY),
+        truth["com"][None, :4],
+        truth["omega"][None, :4],
+        np.array([[points["ankle"], points["knee"], points["hip"]]]),
+        np.array([[pins["foot"][2:]]]),
+        np.array([[True]]),
+        moments[None, :3],
+        {"contralateral": load},
+    )
+    total = -1
+    # The bound for the two models on consistent data: 1e-6 relative (we see ~1e-12).
+    scale = np.abs(both.acceleration[0, total, :4]).max()
+    assert_allclose(
+        one.acceleration[0, total], both.acceleration[0, total, :4], rtol=1e-6, atol=1e-6 * scale
+    )
+    assert_allclose(one.force[0, total, 3], both.force[0, total, 6], rtol=1e-6)

@@ -353,3 +353,37 @@ def test_start_and_end_cut_the_trial(trial):
     assert cut.sizes["time"] == 101
     with pytest.raises(InputError, match="at least 4"):
         analyze(trial, body_mass=BODY_MASS, start=3.99, end=4.0)
+
+
+def test_the_two_legged_model_on_the_shared_trial(shared_data):
+    result = analyze(
+        shared_data / "right.csv",
+        shared_data / "segments_opensim.toml",
+        contralateral=shared_data / "left.csv",
+        model_kind="bilateral",
+    )
+    assert result.segment.values.tolist() == [
+        "foot",
+        "shank",
+        "thigh",
+        "hat",
+        "foot_l",
+        "shank_l",
+        "thigh_l",
+    ]
+    assert "hip_l" in result.source.values and "ground_l" in result.joint.values
+    # Measured: the total induced HAT acceleration misses the measured one by 0.37 m/s² RMS
+    # (0.45 for one leg with the left leg's hip load); both feet's GRFs come out.
+    error = result.acceleration.sel(source="total", segment="hat") - result.com_acceleration.sel(
+        segment="hat"
+    )
+    assert float(np.sqrt((error**2).mean())) < 0.5
+    left = pd.read_csv(shared_data / "left.csv")
+    model = result.reaction_force.sel(source="total", joint="ground_l", component="y").values
+    stance = left.grf_y.to_numpy() > 20
+    assert np.sqrt(np.mean((model[stance] - left.grf_y.to_numpy()[stance]) ** 2)) < 30.0
+
+
+def test_the_two_legged_model_needs_the_other_leg(trial):
+    with pytest.raises(InputError, match="other leg"):
+        analyze(trial, body_mass=BODY_MASS, model_kind="bilateral")

@@ -21,6 +21,7 @@ from .io.example import EXAMPLE_BODY_MASS, example_trial
 from .io.results import write_tables_atomic
 from .pipeline import (
     CONTACT_MODELS,
+    MODEL_KINDS,
     analyze,
     inverse,
     inverse_table,
@@ -118,6 +119,13 @@ def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
 
 def _add_leg_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
+        "--model-kind",
+        choices=MODEL_KINDS,
+        default="one-leg",
+        help="one-leg (default, the paper's) or bilateral: HAT and both legs, the other leg "
+        "from --contralateral",
+    )
+    parser.add_argument(
         "--contact",
         choices=CONTACT_MODELS,
         default="cop",
@@ -205,7 +213,11 @@ def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str]]:
         result = inverse(arguments.trial, arguments.model, **_options(arguments))
         lines = [f"inverse dynamics of {result.sizes['time']} frames of {result.attrs['trial']}"]
         return {"joint_moments.csv": inverse_table(result)}, result.attrs["notes"], lines
-    legs = {"contralateral": arguments.contralateral, "belt_speed": arguments.belt_speed}
+    legs = {
+        "contralateral": arguments.contralateral,
+        "belt_speed": arguments.belt_speed,
+        "model_kind": arguments.model_kind,
+    }
     options = {**_options(arguments), **legs}
     result = analyze(arguments.trial, arguments.model, **options, contact=arguments.contact)
     lines = [

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from .errors import ModelError
 
@@ -25,6 +25,7 @@ __all__ = [
     "Joint",
     "Model",
     "Segment",
+    "bilateral_model",
     "one_leg_model",
     "winter_segments",
 ]
@@ -309,6 +310,77 @@ def one_leg_model(
         (Contact("ground", segment="foot"),),
         gravity=gravity,
         body_mass=body_mass,
+    )
+
+
+def bilateral_model(leg: Model, other: Model | None = None, *, suffix: str = "_l") -> Model:
+    """The two-legged model: HAT and both legs (7 segments, 6 joints, 2 contacts).
+
+    Parameters
+    ----------
+    leg : Model
+        A one-leg model (:func:`one_leg_model`) of the analysed leg, with the HAT.
+    other : Model, optional
+        A one-leg model whose foot, shank and thigh are the other leg's; default ``leg``'s.
+    suffix : str, default "_l"
+        Appended to the other leg's segment, joint, contact and point names (``"_l"`` for a
+        left, ``"_r"`` for a right leg, DESIGN §2).
+
+    Returns
+    -------
+    Model
+        Segments ``foot, shank, thigh, hat, foot_l, shank_l, thigh_l``; joints ``ankle, knee,
+        hip, ankle_l, knee_l, hip_l`` (``hip_l`` at its own point ``hip_l`` on the HAT);
+        contacts ``ground`` and ``ground_l``.
+
+    Raises
+    ------
+    ModelError
+        If ``suffix`` is not ``"_l"`` or ``"_r"``.
+
+    Examples
+    --------
+    >>> one = one_leg_model(winter_segments(70.0, dict.fromkeys(WINTER_2009, 0.4)))
+    >>> two = bilateral_model(one)
+    >>> [joint.name for joint in two.joints], [contact.name for contact in two.contacts]
+    (['ankle', 'knee', 'hip', 'ankle_l', 'knee_l', 'hip_l'], ['ground', 'ground_l'])
+    """
+    if suffix not in ("_l", "_r"):
+        raise ModelError(f"the other leg's suffix must be _l or _r, got {suffix!r}")
+    other = other or leg
+    legs = ("foot", "shank", "thigh")
+    renamed = tuple(
+        Segment(
+            segment.name + suffix,
+            segment.mass,
+            segment.com,
+            segment.inertia,
+            segment.com_offset,
+            proximal=segment.proximal + suffix,
+            distal=segment.distal + suffix,
+        )
+        for segment in other.segments
+        if segment.name in legs
+    )
+    joints = tuple(
+        Joint(
+            joint.name + suffix,
+            proximal=joint.proximal if joint.proximal == "hat" else joint.proximal + suffix,
+            distal=joint.distal + suffix,
+            point=joint.point + suffix,
+        )
+        for joint in other.joints
+    )
+    contacts = tuple(
+        replace(contact, name=contact.name + suffix, segment=contact.segment + suffix)
+        for contact in other.contacts
+    )
+    return Model(
+        (*leg.segments, *renamed),
+        (*leg.joints, *joints),
+        (*leg.contacts, *contacts),
+        gravity=leg.gravity,
+        body_mass=leg.body_mass,
     )
 
 

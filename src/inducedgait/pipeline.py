@@ -25,11 +25,12 @@ from .io.model_toml import read_model
 from .io.table import trial_from_frame
 from .io.trial import Trial
 from .kinematics import SegmentKinematics, segment_kinematics
-from .model import Model, one_leg_model, winter_segments
+from .model import Model, bilateral_model, one_leg_model, winter_segments
 from .power import joint_power, segment_power
 
 __all__ = [
     "CONTACT_MODELS",
+    "MODEL_KINDS",
     "analyze",
     "inverse",
     "inverse_table",
@@ -177,6 +178,9 @@ def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[s
             )
     return active, notes
 
+
+#: Body models: the paper's one leg with HAT, or HAT and both legs.
+MODEL_KINDS = ("one-leg", "bilateral")
 
 #: Foot–ground contact models (DESIGN §1): CoP pin (the paper's), a pin at a fixed foot point,
 #: a weld, or none.
@@ -396,6 +400,7 @@ def analyze(
     contact: str = "cop",
     start: float | None = None,
     end: float | None = None,
+    model_kind: str = "one-leg",
 ) -> xr.Dataset:
     """Induced accelerations, reaction forces and powers of every source (Hof & Otten 2005).
 
@@ -429,6 +434,9 @@ def analyze(
         held), or no contact.
     start, end : float, optional
         Analyse only the frames within this interval (both legs). Units: s.
+    model_kind : {"one-leg", "bilateral"}, default "one-leg"
+        ``bilateral``: HAT and both legs (the ``contralateral`` trial is the other leg, its
+        segments, joints and sources suffixed ``_l``), both feet pinned in double support.
 
     Returns
     -------
@@ -470,7 +478,19 @@ def analyze(
     leg = _prepare(trial, model, **options)
     moments, notes = _joint_moments(leg)
     external = {}
-    if isinstance(contralateral, str) and contralateral == "half-cycle":
+    if model_kind not in MODEL_KINDS:
+        raise InputError(f"unknown model kind {model_kind!r}; choose {', '.join(MODEL_KINDS)}")
+    if model_kind == "bilateral":
+        if contralateral is None or (
+            isinstance(contralateral, str) and contralateral == "half-cycle"
+        ):
+            raise InputError("the two-legged model needs the other leg's trial (--contralateral)")
+        other = _prepare(contralateral, model, **options)
+        body, kinematics, contact_position, active, moments, more = _bilateral(
+            leg, other, moments, contact, cutoff
+        )
+        notes += more
+    elif isinstance(contralateral, str) and contralateral == "half-cycle":
         external["contralateral"], note = _half_cycle_load(leg)
         notes.append(note)
     elif contralateral is not None:
@@ -480,8 +500,10 @@ def analyze(
         notes.append(
             f"contralateral: hip force and moment of {other.trial.source} by inverse dynamics"
         )
-    k = leg.kinematics
-    body, contact_position, active = leg.contact_model(contact)
+    if model_kind == "one-leg":
+        kinematics = leg.kinematics
+        body, contact_position, active = leg.contact_model(contact)
+    k = kinematics
     induced = induced_accelerations(
         body, k.com, k.omega, k.joint_position, contact_position, active, moments, external
     )
@@ -489,14 +511,14 @@ def analyze(
         notes.append(f"contact model: {contact} (not the CoP pin)")
     belt, belt_notes = _belt_speed(leg, belt_speed)
     velocity = k.com_velocity + np.array([belt, 0.0])
-    mass = np.array([segment.mass for segment in leg.body.segments])
-    inertia = np.array([segment.inertia for segment in leg.body.segments])
+    mass = np.array([segment.mass for segment in body.segments])
+    inertia = np.array([segment.inertia for segment in body.segments])
     p_linear, p_angular = segment_power(
         mass, inertia, induced.acceleration, induced.angular_acceleration, velocity, k.omega
     )
     result = _dataset(
         leg.trial,
-        leg.body,
+        body,
         k,
         induced,
         p_linear,
@@ -510,7 +532,48 @@ def analyze(
     )
     result.attrs["belt_speed"] = belt
     result.attrs["contact_model"] = contact
+    result.attrs["model_kind"] = model_kind
     return result
+
+
+def _bilateral(
+    leg: _Leg, other: _Leg, moments: np.ndarray | None, contact: str, cutoff: float | None
+) -> tuple[Model, SegmentKinematics, np.ndarray, np.ndarray, np.ndarray | None, list[str]]:
+    """Model, kinematics, contacts and joint moments of HAT and both legs (suffix ``_l``)."""
+    if other.trial.n_frames != leg.trial.n_frames or not np.allclose(
+        other.trial.time, leg.trial.time, rtol=0, atol=1e-6
+    ):
+        raise InputError(
+            f"the other leg's times differ from {leg.trial.source}'s; both must share the frames",
+            file=other.trial.source,
+            column="time",
+        )
+    body = bilateral_model(leg.body, other.body)
+    points = {**leg.trial.points}
+    points |= {name + "_l": other.trial.points[name] for name in ("mtp", "ankle", "knee", "hip")}
+    kinematics = segment_kinematics(body, leg.trial.time, points, cutoff)
+    positions, actives = [], []
+    for one in (leg, other):
+        _, position, active = one.contact_model(contact)
+        positions.append(position)
+        actives.append(active)
+    if contact == "weld":
+        welded = tuple(replace(c, weld=True) for c in body.contacts)
+        body = replace(body, contacts=welded)
+    other_moments, notes = _joint_moments(other)
+    if moments is None or other_moments is None:
+        both = None
+    else:
+        both = np.concatenate([moments, other_moments], axis=1)
+    notes = [f"two-legged model: the other leg is {other.trial.source} (suffix _l)", *notes]
+    return (
+        body,
+        kinematics,
+        np.concatenate(positions, axis=1),
+        np.concatenate(actives, axis=1),
+        both,
+        notes,
+    )
 
 
 #: A stance foot whose CoP point moves backwards faster than this is on a treadmill. Units: m/s.
