@@ -264,3 +264,27 @@ def test_start_and_end_choose_the_frames(trial_file, tmp_path):
     assert main([*arguments, "--out", str(tmp_path)]) == 0
     power = pd.read_csv(tmp_path / "power.csv")
     assert (power.time.min(), power.time.max()) == (1.0, 2.0)
+
+
+def test_muscles_become_sources_in_every_table(trial_file, tmp_path):
+    arguments = [
+        "analyze",
+        str(trial_file),
+        "--body-mass",
+        "70",
+        "--muscles",
+        "soleus-gastrocnemius",
+    ]
+    assert main([*arguments, "--out", str(tmp_path)]) == 0
+    for name in OUTPUTS:
+        sources = set(pd.read_csv(tmp_path / name).source)
+        assert {"soleus", "gastrocnemius", "ankle", "total"} <= sources
+
+
+def test_a_bad_muscle_file_is_one_line(trial_file, tmp_path, capsys):
+    muscles = write(tmp_path, "m.toml", "[muscles.a]\nmoment_arms = {elbow = 0.03}\nforce = 'f'\n")
+    out = tmp_path / "out"
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", "--muscles", str(muscles)]
+    assert main([*arguments, "--out", str(out)]) == 2
+    assert "elbow" in one_error_line(capsys)
+    assert not out.exists()

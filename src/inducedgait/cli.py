@@ -139,6 +139,17 @@ def _add_leg_options(parser: argparse.ArgumentParser) -> None:
         "source 'contralateral'; 'half-cycle': this leg's own, half a gait cycle later",
     )
     parser.add_argument(
+        "--muscles",
+        metavar="NAME|FILE.toml",
+        help="muscles as sources: 'soleus-gastrocnemius' (the paper's example) or a TOML file "
+        "with [muscles.*] tables",
+    )
+    parser.add_argument(
+        "--per-unit",
+        action="store_true",
+        help="induced accelerations per N m of each joint moment and per N of muscle force",
+    )
+    parser.add_argument(
         "--belt-speed",
         metavar="M/S",
         type=_number,
@@ -217,6 +228,8 @@ def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str]]:
         "contralateral": arguments.contralateral,
         "belt_speed": arguments.belt_speed,
         "model_kind": arguments.model_kind,
+        "muscles": arguments.muscles,
+        "per_unit": arguments.per_unit,
     }
     options = {**_options(arguments), **legs}
     result = analyze(arguments.trial, arguments.model, **options, contact=arguments.contact)

@@ -7,6 +7,7 @@ A trial (file, DataFrame or :class:`~inducedgait.io.trial.Trial`) and a model go
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 from collections.abc import Sequence
@@ -22,15 +23,20 @@ from .induced import induced_accelerations
 from .inverse import inverse_dynamics
 from .io import read_trial
 from .io.model_toml import read_model
+from .io.muscles_toml import read_muscles
 from .io.table import trial_from_frame
 from .io.trial import Trial
 from .kinematics import SegmentKinematics, segment_kinematics
 from .model import Model, bilateral_model, one_leg_model, winter_segments
+from .muscles import Muscle, check_muscles, moment_load, muscle_moments, soleus_gastrocnemius
 from .power import joint_power, segment_power
+
+logger = logging.getLogger(__name__)
 
 __all__ = [
     "CONTACT_MODELS",
     "MODEL_KINDS",
+    "MUSCLE_PRESETS",
     "analyze",
     "inverse",
     "inverse_table",
@@ -41,6 +47,10 @@ __all__ = [
 ]
 
 TrialLike = str | os.PathLike | pd.DataFrame | Trial
+MusclesLike = str | os.PathLike | tuple[Muscle, ...]
+
+#: Built-in muscle sets for ``muscles=`` / ``--muscles``.
+MUSCLE_PRESETS = {"soleus-gastrocnemius": soleus_gastrocnemius}
 ModelLike = str | os.PathLike | Model | None
 
 
@@ -267,6 +277,7 @@ def _interval(trial: Trial, start: float | None, end: float | None) -> Trial:
         moments=None
         if trial.moments is None
         else {name: values[keep] for name, values in trial.moments.items()},
+        extra={name: values[keep] for name, values in trial.extra.items()},
         notes=(*trial.notes, f"analysed {trial.time[keep][0]:g} … {trial.time[keep][-1]:g} s"),
     )
 
@@ -401,6 +412,8 @@ def analyze(
     start: float | None = None,
     end: float | None = None,
     model_kind: str = "one-leg",
+    muscles: MusclesLike | None = None,
+    per_unit: bool = False,
 ) -> xr.Dataset:
     """Induced accelerations, reaction forces and powers of every source (Hof & Otten 2005).
 
@@ -437,6 +450,13 @@ def analyze(
     model_kind : {"one-leg", "bilateral"}, default "one-leg"
         ``bilateral``: HAT and both legs (the ``contralateral`` trial is the other leg, its
         segments, joints and sources suffixed ``_l``), both feet pinned in double support.
+    muscles : str, path or tuple of Muscle, optional
+        Muscles as further sources, named after them: ``"soleus-gastrocnemius"`` (the paper's
+        example), a TOML file with ``[muscles.*]`` tables, or :class:`~inducedgait.muscles.Muscle`
+        objects.
+    per_unit : bool, default False
+        The *potential* of each source (Hof & Otten 2005, §4.2): joint-moment sources per N m,
+        muscle sources per N of force; gravity and velocity as they are; no ``total``.
 
     Returns
     -------
@@ -503,6 +523,11 @@ def analyze(
     if model_kind == "one-leg":
         kinematics = leg.kinematics
         body, contact_position, active = leg.contact_model(contact)
+    if muscles is not None:
+        external |= _muscle_loads(leg, body, kinematics, moments, muscles, per_unit, notes)
+    if per_unit and moments is not None:
+        moments = np.ones_like(moments)
+        notes.append("per unit: joint-moment sources per N m, muscle sources per N of force")
     k = kinematics
     induced = induced_accelerations(
         body, k.com, k.omega, k.joint_position, contact_position, active, moments, external
@@ -533,7 +558,81 @@ def analyze(
     result.attrs["belt_speed"] = belt
     result.attrs["contact_model"] = contact
     result.attrs["model_kind"] = model_kind
-    return result
+    result.attrs["per_unit"] = int(per_unit)
+    # Per unit, the sources no longer add up to the motion: there is no total.
+    return result.drop_sel(source="total") if per_unit else result
+
+
+def _muscle_set(muscles: MusclesLike) -> tuple[Muscle, ...]:
+    if isinstance(muscles, tuple):
+        return muscles
+    if isinstance(muscles, str) and muscles in MUSCLE_PRESETS:
+        return MUSCLE_PRESETS[muscles]()
+    return read_muscles(muscles)
+
+
+def _muscle_loads(
+    leg: _Leg,
+    body: Model,
+    kinematics: SegmentKinematics,
+    moments: np.ndarray | None,
+    muscles: MusclesLike,
+    per_unit: bool,
+    notes: list[str],
+) -> dict[str, np.ndarray]:
+    """One external source per muscle: the load of its joint moments ``R(theta) f``."""
+    muscle_set = _muscle_set(muscles)
+    for warning in check_muscles(muscle_set, body):
+        logger.warning(warning)
+        notes.append(f"warning: {warning}")
+    names = tuple(joint.name for joint in body.joints)
+    index = body.segment_index
+    angle = np.stack(
+        [
+            kinematics.angle[:, index[joint.distal]] - kinematics.angle[:, index[joint.proximal]]
+            for joint in body.joints
+        ],
+        axis=1,
+    )
+    loads = {}
+    for muscle in muscle_set:
+        force = None
+        if per_unit:
+            force = np.ones(leg.trial.n_frames)
+        elif muscle.force is not None:
+            force = leg.trial.extra.get(muscle.force)
+            if force is None:
+                raise InputError(
+                    f"no column for the force of muscle {muscle.name}",
+                    file=leg.trial.source,
+                    column=muscle.force,
+                )
+            bad = ~np.isfinite(force)
+            if bad.any():
+                raise InputError(
+                    "muscle force is not a finite number",
+                    file=leg.trial.source,
+                    column=muscle.force,
+                    frame=int(np.argmax(bad)),
+                )
+        elif moments is None:
+            raise InputError(
+                f"muscle {muscle.name} takes a share of a joint moment, but the "
+                "trial has neither moment columns nor a force plate",
+                file=leg.trial.source,
+            )
+        else:
+            joint = muscle.share[0]
+            arm = muscle.moment_arm(joint, angle[:, names.index(joint)])
+            if np.any(arm == 0):
+                raise InputError(
+                    f"muscle {muscle.name}'s moment arm at the {joint} is 0",
+                    file=leg.trial.source,
+                    frame=int(np.argmax(arm == 0)),
+                )
+        loads[muscle.name] = moment_load(body, muscle_moments(muscle, names, angle, moments, force))
+    notes.append("muscle sources: " + ", ".join(loads))
+    return loads
 
 
 def _bilateral(

@@ -38,10 +38,10 @@ from typing import Any
 from ..errors import ModelError
 from ..model import ONE_LEG_POINTS, Model, one_leg_model
 
-__all__ = ["model_from_mapping", "read_model"]
+__all__ = ["model_from_mapping", "read_model", "read_toml"]
 
 #: Top-level keys of a model file.
-_TOP_KEYS = ("gravity", "body_mass", "segments")
+_TOP_KEYS = ("gravity", "body_mass", "segments", "muscles")
 
 #: Keys of a segment table -> what they are, for messages; all but com_offset are required.
 _SEGMENT_KEYS = {
@@ -101,6 +101,34 @@ def read_model(path: str | os.PathLike[str]) -> Model:
     >>> model.body_mass, model.segments[0].mass, model.segments[0].com_offset
     (73.0, 1.06, 0.0)
     """
+    return model_from_mapping(read_toml(path), source=str(path))
+
+
+def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Read a TOML file into a dict; every failure as a :class:`ModelError` naming the file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The TOML file (UTF-8).
+
+    Returns
+    -------
+    dict
+        As :func:`tomllib.loads` returns it.
+
+    Raises
+    ------
+    ModelError
+        If the file is missing, a folder, unreadable, not UTF-8 or not valid TOML.
+
+    Examples
+    --------
+    >>> read_toml("no/such/model.toml")
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.ModelError: no/such/model.toml: no such file
+    """
     name = str(path)
     try:
         text = Path(path).read_bytes().decode("utf-8-sig")
@@ -115,10 +143,9 @@ def read_model(path: str | os.PathLike[str]) -> Model:
     except OSError as err:
         raise ModelError(f"cannot read: {err.strerror or err}", file=name) from err
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise ModelError(f"not valid TOML: {err}", file=name) from err
-    return model_from_mapping(data, source=name)
 
 
 def model_from_mapping(data: Mapping[str, Any], *, source: str) -> Model:
@@ -243,7 +270,9 @@ def _check_keys(table: Mapping[str, Any], known: tuple[str, ...], prefix: str, s
             hint = f" (did you mean [segments.{key}]?)"
         else:
             hint = _suggestion(key, known)
-        expected = ", ".join(f"[{name}.*]" if name == "segments" else name for name in known)
+        expected = ", ".join(
+            f"[{name}.*]" if name in ("segments", "muscles") else name for name in known
+        )
         raise ModelError(
             f"unknown key{hint}; expected {expected}", file=source, key=f"{prefix}{key}"
         )

@@ -154,6 +154,13 @@ def trial_from_frame(frame: pd.DataFrame, *, source: str) -> Trial:
 
     ignored = [name for name in names if name not in used]
     notes = (f"ignored column(s) not in the trial table: {_listing(ignored)}",) if ignored else ()
+    # Numeric extra columns stay available, e.g. as muscle forces (checked where they are used).
+    extra = {
+        name: frame[by_name[name]].to_numpy(dtype=np.float64, copy=True)
+        for name in ignored
+        if pd.api.types.is_numeric_dtype(frame[by_name[name]].dtype)
+        and not pd.api.types.is_bool_dtype(frame[by_name[name]].dtype)
+    }
     return Trial(
         time=values["time"],
         points={point: _pair(values, point) for point in POINTS},
@@ -167,6 +174,7 @@ def trial_from_frame(frame: pd.DataFrame, *, source: str) -> Trial:
         ),
         source=source,
         notes=notes,
+        extra=extra,
     )
 
 

@@ -36,6 +36,9 @@ class Trial:
         Where the trial came from (file name, or ``"<DataFrame>"``), for messages.
     notes : tuple of str
         What the reader did that the user must know (units converted, gaps filled, …).
+    extra : dict of str to ndarray
+        Numeric columns outside the trial table, shape (n_frames,) each, e.g. muscle forces
+        (N); not checked until used.
 
     Examples
     --------
@@ -53,6 +56,7 @@ class Trial:
     moments: dict[str, np.ndarray] | None = None
     source: str = "<trial>"
     notes: tuple[str, ...] = field(default_factory=tuple)
+    extra: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def n_frames(self) -> int:

@@ -1,0 +1,292 @@
+"""Muscles as sources: joint moments ``m = R(theta) f`` through moment arms (Hof & Otten eq. 6).
+
+A muscle spans one or more joints; at each its moment arm ``r_j`` (m) is a constant or a
+polynomial in that joint's angle. Its force ``f`` (N, >= 0 in tension) is a trial column, or a
+share of a joint's (inverse-dynamics) moment: ``f = share · M_j / r_j``. The moments it exerts are
+``m_j = r_j f`` at every joint it spans, with the signs of DESIGN §1 (moment of the proximal on
+the distal segment, + counter-clockwise with progression to the right): a plantarflexor, a knee
+flexor and a hip extensor have **negative** moment arms, a dorsiflexor, a knee extensor and a hip
+flexor positive ones.
+
+The joint angle of the polynomials is the distal segment's angle minus the proximal one's (rad;
+0 where the two segment lines are parallel, e.g. a straight knee).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ModelError
+from .model import Model
+
+__all__ = [
+    "EXPECTED_SIGNS",
+    "Muscle",
+    "check_muscles",
+    "moment_load",
+    "muscle_moments",
+    "soleus_gastrocnemius",
+]
+
+#: Sign of the moment arm at each joint of well-known muscles (DESIGN §1 signs), for the
+#: plausibility warning of :func:`check_muscles`.
+EXPECTED_SIGNS: dict[str, dict[str, int]] = {
+    "soleus": {"ankle": -1},
+    "gastrocnemius": {"ankle": -1, "knee": -1},
+    "tibialis_anterior": {"ankle": 1},
+    "vasti": {"knee": 1},
+    "rectus_femoris": {"knee": 1, "hip": 1},
+    "hamstrings": {"knee": -1, "hip": -1},
+    "gluteus_maximus": {"hip": -1},
+    "iliopsoas": {"hip": 1},
+}
+
+
+@dataclass(frozen=True)
+class Muscle:
+    """A muscle: the joints it spans, its moment arms, and where its force comes from.
+
+    Parameters
+    ----------
+    name : str
+        Source name, e.g. ``"soleus"``.
+    moment_arms : mapping of str to tuple of float
+        Joint name -> polynomial coefficients ``(c0, c1, …)`` of ``r = c0 + c1 θ + …`` in the
+        joint angle θ (rad); one coefficient for a constant arm. Units: m, m/rad, …
+    force : str, optional
+        The trial column holding the muscle force. Units: N.
+    share : tuple of (str, float), optional
+        ``(joint, fraction)``: the force is ``fraction · M_joint / r_joint``, the muscle takes
+        that fraction of the joint's moment. Units: 1.
+
+    Raises
+    ------
+    ModelError
+        Without moment arms, with neither or both of ``force`` and ``share``, a share outside
+        0 … 1, or a share at a joint the muscle does not span.
+
+    Examples
+    --------
+    >>> Muscle("soleus", {"ankle": (-0.05,)}, share=("ankle", 0.5)).joints
+    ('ankle',)
+    """
+
+    name: str
+    moment_arms: Mapping[str, tuple[float, ...]]
+    force: str | None = None
+    share: tuple[str, float] | None = None
+    joints: tuple[str, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        key = f"muscles.{self.name}"
+        if not self.moment_arms:
+            raise ModelError("needs moment arms at one or more joints", key=f"{key}.moment_arms")
+        for joint, coefficients in self.moment_arms.items():
+            if not coefficients or not all(
+                isinstance(c, int | float) and not isinstance(c, bool) and math.isfinite(c)
+                for c in coefficients
+            ):
+                raise ModelError(
+                    f"must be a number or a list of numbers, got {coefficients!r}",
+                    key=f"{key}.moment_arms.{joint}",
+                )
+        if (self.force is None) == (self.share is None):
+            raise ModelError("give either a force column or a share of a joint moment", key=key)
+        if self.share is not None:
+            joint, fraction = self.share
+            if joint not in self.moment_arms:
+                raise ModelError(
+                    f"shares the moment of {joint!r}, which it does not span", key=f"{key}.share"
+                )
+            if not (isinstance(fraction, int | float) and 0 <= fraction <= 1):
+                raise ModelError(f"must be within 0 … 1, got {fraction!r}", key=f"{key}.share")
+        object.__setattr__(self, "joints", tuple(self.moment_arms))
+
+    def moment_arm(self, joint: str, angle: np.ndarray) -> np.ndarray:
+        """Moment arm at a joint for the given joint angles.
+
+        Parameters
+        ----------
+        joint : str
+            A joint the muscle spans.
+        angle : ndarray, shape (n_frames,)
+            Joint angle, distal minus proximal segment angle. Units: rad.
+
+        Returns
+        -------
+        ndarray, shape (n_frames,)
+            Units: m, DESIGN §1 sign.
+
+        Examples
+        --------
+        >>> Muscle("m", {"knee": (0.04, 0.01)}, force="f").moment_arm("knee", np.array([0.0, 1.0]))
+        array([0.04, 0.05])
+        """
+        return np.polynomial.polynomial.polyval(angle, self.moment_arms[joint])
+
+
+def soleus_gastrocnemius() -> tuple[Muscle, ...]:
+    """The paper's example: soleus and gastrocnemius each take 50 % of the ankle moment.
+
+    Returns
+    -------
+    tuple of Muscle
+        Soleus (ankle arm −0.05 m) and gastrocnemius (ankle −0.05 m, knee −0.025 m: the 1:2
+        ratio of Hof & Otten 2005), both plantarflexors, the gastrocnemius a knee flexor too.
+
+    Examples
+    --------
+    >>> [muscle.name for muscle in soleus_gastrocnemius()]
+    ['soleus', 'gastrocnemius']
+    """
+    return (
+        Muscle("soleus", {"ankle": (-0.05,)}, share=("ankle", 0.5)),
+        Muscle("gastrocnemius", {"ankle": (-0.05,), "knee": (-0.025,)}, share=("ankle", 0.5)),
+    )
+
+
+def check_muscles(muscles: tuple[Muscle, ...], model: Model) -> list[str]:
+    """Check muscles against a model; return warnings about implausible moment arms.
+
+    Parameters
+    ----------
+    muscles : tuple of Muscle
+        The muscles.
+    model : Model
+        Their joints must be in it.
+
+    Returns
+    -------
+    list of str
+        One line per known muscle (:data:`EXPECTED_SIGNS`) whose constant moment-arm term has
+        the wrong sign, e.g. a plantarflexor with a dorsiflexing arm.
+
+    Raises
+    ------
+    ModelError
+        A muscle spanning an unknown joint, names repeating a joint source, or shares of one
+        joint's moment adding up to more than 100 %.
+
+    Examples
+    --------
+    >>> from inducedgait.model import WINTER_2009, one_leg_model, winter_segments
+    >>> model = one_leg_model(winter_segments(70.0, dict.fromkeys(WINTER_2009, 0.4)))
+    >>> check_muscles((Muscle("soleus", {"ankle": (0.05,)}, share=("ankle", 0.5)),), model)
+    ['soleus: a moment arm of +0.05 m at the ankle has the wrong sign for it (expected < 0)']
+    """
+    joints = {joint.name for joint in model.joints}
+    shares: dict[str, float] = {}
+    warnings = []
+    names = [muscle.name for muscle in muscles]
+    for muscle in muscles:
+        if muscle.name in joints or names.count(muscle.name) > 1:
+            raise ModelError(
+                "repeats the name of a joint or another muscle", key=f"muscles.{muscle.name}"
+            )
+        for joint in muscle.joints:
+            if joint not in joints:
+                raise ModelError(
+                    f"spans unknown joint {joint!r}; joints: {', '.join(joints)}",
+                    key=f"muscles.{muscle.name}.moment_arms",
+                )
+        if muscle.share is not None:
+            joint, fraction = muscle.share
+            shares[joint] = shares.get(joint, 0.0) + fraction
+        expected = EXPECTED_SIGNS.get(muscle.name.lower(), {})
+        for joint, sign in expected.items():
+            arm = muscle.moment_arms.get(joint, (0.0,))[0]
+            if arm * sign < 0:
+                warnings.append(
+                    f"{muscle.name}: a moment arm of {arm:+g} m at the {joint} has the wrong "
+                    f"sign for it (expected {'<' if sign < 0 else '>'} 0)"
+                )
+    for joint, total in shares.items():
+        if total > 1 + 1e-9:
+            raise ModelError(
+                f"muscle shares of the {joint} moment add up to {100 * total:g} %, more than 100 %",
+                key="muscles",
+            )
+    return warnings
+
+
+def muscle_moments(
+    muscle: Muscle,
+    joint_names: tuple[str, ...],
+    joint_angle: np.ndarray,
+    joint_moment: np.ndarray | None,
+    force: np.ndarray | None = None,
+) -> np.ndarray:
+    """Joint moments ``m = R(theta) f`` of one muscle at every frame.
+
+    Parameters
+    ----------
+    muscle : Muscle
+        The muscle.
+    joint_names : tuple of str
+        The model's joints, in order.
+    joint_angle : ndarray, shape (n_frames, n_joints)
+        Joint angles, distal minus proximal segment angle. Units: rad.
+    joint_moment : ndarray, shape (n_frames, n_joints), optional
+        Joint moments, needed for a muscle with a ``share``. Units: N m.
+    force : ndarray, shape (n_frames,), optional
+        The muscle force for a muscle with a ``force`` column; 1 gives the moments per unit
+        force. Units: N.
+
+    Returns
+    -------
+    ndarray, shape (n_frames, n_joints)
+        The muscle's moment at each joint (zero at joints it does not span). Units: N m.
+
+    Examples
+    --------
+    >>> soleus, gastrocnemius = soleus_gastrocnemius()
+    >>> moments = muscle_moments(gastrocnemius, ("ankle", "knee", "hip"), np.zeros((1, 3)),
+    ...                          np.array([[-100.0, 0.0, 0.0]]))
+    >>> moments.round(9).tolist()  # half the ankle moment, and a quarter of it at the knee
+    [[-50.0, -25.0, 0.0]]
+    """
+    index = {name: j for j, name in enumerate(joint_names)}
+    if force is None:
+        joint, fraction = muscle.share
+        j = index[joint]
+        force = fraction * joint_moment[:, j] / muscle.moment_arm(joint, joint_angle[:, j])
+    moments = np.zeros(joint_angle.shape)
+    for joint in muscle.joints:
+        j = index[joint]
+        moments[:, j] = muscle.moment_arm(joint, joint_angle[:, j]) * force
+    return moments
+
+
+def moment_load(model: Model, moments: np.ndarray) -> np.ndarray:
+    """The load of joint moments on the segments: ``+m`` on each distal, ``-m`` on each proximal.
+
+    Parameters
+    ----------
+    model : Model
+        The body model.
+    moments : ndarray, shape (n_frames, n_joints)
+        Joint moments, proximal on distal. Units: N m.
+
+    Returns
+    -------
+    ndarray, shape (n_frames, n_segments, 3)
+        Force (x, y; zero) and moment about the CoM on each segment, as an external source for
+        :func:`inducedgait.induced.induced_accelerations`. Units: N, N m.
+
+    Examples
+    --------
+    >>> from inducedgait.model import WINTER_2009, one_leg_model, winter_segments
+    >>> model = one_leg_model(winter_segments(70.0, dict.fromkeys(WINTER_2009, 0.4)))
+    >>> moment_load(model, np.array([[0.0, 10.0, 0.0]]))[0, :, 2].tolist()
+    [0.0, 10.0, -10.0, 0.0]
+    """
+    load = np.zeros((moments.shape[0], len(model.segments), 3))
+    index = model.segment_index
+    for j, joint in enumerate(model.joints):
+        load[:, index[joint.distal], 2] += moments[:, j]
+        load[:, index[joint.proximal], 2] -= moments[:, j]
+    return load
