@@ -13,6 +13,7 @@ from inducedgait import analyze, example_trial, tables
 from inducedgait.cli import main
 
 OUTPUTS = ("induced_accelerations.csv", "reactions.csv", "power.csv")
+ANALYZE_OUTPUTS = (*OUTPUTS, "work.csv")
 
 
 @pytest.fixture(scope="module")
@@ -63,6 +64,13 @@ def test_demo_writes_its_tables(tmp_path, capsys):
     written = sorted(p.name for p in (tmp_path / "demo").iterdir())
     assert written == sorted([*OUTPUTS, "example_trial.csv"])
     assert "synthetic" in capsys.readouterr().out
+
+
+def test_analyze_writes_the_work_table(trial_file, tmp_path):
+    assert main(["analyze", str(trial_file), "--body-mass", "70", "--out", str(tmp_path)]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(ANALYZE_OUTPUTS)
+    work = pd.read_csv(tmp_path / "work.csv")
+    assert work.columns.tolist() == ["stance", "phase", "start", "end", "source", "part", "work"]
 
 
 def one_error_line(capsys) -> str:

@@ -16,6 +16,7 @@ RANK = {
     "io": 2,
     "pipeline": 3,
     "validation": 3,
+    "summary": 3,
     "plots": 4,
     "report": 5,
     "cli": 6,

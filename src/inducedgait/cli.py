@@ -28,6 +28,7 @@ from .pipeline import (
     normalise_cycles,
     tables,
 )
+from .summary import work_table
 from .validation import validation_summary, validation_table
 
 __all__ = ["main"]
@@ -166,7 +167,8 @@ def _parser() -> argparse.ArgumentParser:
     analyze_parser = commands.add_parser(
         "analyze",
         help="induced accelerations, reactions and powers of one trial",
-        description="Write induced_accelerations.csv, reactions.csv and power.csv for a trial.",
+        description="Write induced_accelerations.csv, reactions.csv, power.csv and work.csv "
+        "(work of each source per stance and push-off) for a trial.",
     )
     _add_trial_options(analyze_parser, out=".")
     _add_leg_options(analyze_parser)
@@ -237,10 +239,11 @@ def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str]]:
         f"analysed {result.sizes['time']} frames of {result.attrs['trial']}: {_sources(result)}"
     ]
     if arguments.command == "analyze":
+        work = {} if arguments.per_unit else {"work.csv": work_table(result)}
         if arguments.normalise:
             result = normalise_cycles(result)
             lines.append(f"normalised to {result.sizes['cycle']} gait cycle(s)")
-        return tables(result), result.attrs["notes"], lines
+        return {**tables(result), **work}, result.attrs["notes"], lines
     # The paper's checks for every contact model side by side (the chosen one frame by frame).
     summaries = []
     for contact in VALIDATED_CONTACT_MODELS:

@@ -1,0 +1,127 @@
+"""The power analysis (Hof & Otten 2005, Fig. 2): where each source's power goes, and its work.
+
+Per source, the power to the HAT is split into horizontal (``m a_x v_x``), vertical
+(``m a_y v_y``) and rotational (``I alpha omega``) parts, and the power to the leg is the sum over
+its segments; against them stands the muscle power ``Σ M_joint (omega_distal - omega_proximal)``.
+Velocities are those of the analysis: in the belt's frame on a treadmill.
+
+Work per phase is the time integral (trapezoid rule) of each part over every stance (heel strike
+to toe off of the analysed foot) and over its push-off: the frames of the stance's second half
+where the ankle moment generates power (ankle joint power > 0; the A2 burst of gait analysis).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+__all__ = ["POWER_PARTS", "power_split", "work_table"]
+
+#: Parts of a source's power (W) in :func:`power_split`.
+POWER_PARTS = ("hat_horizontal", "hat_vertical", "hat_rotational", "leg")
+
+
+def power_split(result: xr.Dataset) -> xr.DataArray:
+    """Each source's power to the HAT (horizontal, vertical, rotational) and to the leg.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`inducedgait.analyze` (one- or two-legged; the leg is the analysed one's
+        foot, shank and thigh).
+
+    Returns
+    -------
+    xarray.DataArray
+        Dimensions ``time, source, part`` with parts :data:`POWER_PARTS`; they add up to the
+        power of the source to HAT and analysed leg. Units: W.
+
+    Examples
+    --------
+    >>> from inducedgait import analyze, example_trial
+    >>> split = power_split(analyze(example_trial(), body_mass=70.0))
+    >>> split.part.values.tolist()
+    ['hat_horizontal', 'hat_vertical', 'hat_rotational', 'leg']
+    """
+    hat = {"segment": "hat"}
+    mass = result["segment_mass"].sel(hat)
+    velocity = result["com_velocity"].sel(hat).copy()
+    velocity.loc[{"component": "x"}] = velocity.sel(component="x") + result.attrs["belt_speed"]
+    linear = mass * result["acceleration"].sel(hat) * velocity
+    rotational = (
+        result["segment_inertia"].sel(hat)
+        * result["angular_acceleration"].sel(hat)
+        * result["angular_velocity"].sel(hat)
+    )
+    leg = ["foot", "shank", "thigh"]
+    to_leg = (result["power_linear"] + result["power_angular"]).sel(segment=leg).sum("segment")
+    parts = [
+        linear.sel(component="x", drop=True),
+        linear.sel(component="y", drop=True),
+        rotational.drop_vars("segment"),
+        to_leg,
+    ]
+    split = xr.concat([part.drop_vars("segment", errors="ignore") for part in parts], "part")
+    split = split.assign_coords(part=list(POWER_PARTS)).transpose("time", "source", "part")
+    return split.assign_attrs(units="W", long_name="power of each source to HAT and leg")
+
+
+def _stances(contact: np.ndarray) -> list[tuple[int, int]]:
+    edges = np.diff(np.concatenate([[0], contact.astype(int), [0]]))
+    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True))
+
+
+def work_table(result: xr.Dataset) -> pd.DataFrame:
+    """Work of every source's power parts and of the muscles, per stance and push-off.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`inducedgait.analyze`, with joint moments.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Tidy columns ``stance`` (1, 2, …), ``phase`` (``stance``, ``push-off``), ``start``,
+        ``end`` (s), ``source`` (the sources, and ``muscles`` for Σ joint power), ``part``
+        (:data:`POWER_PARTS`, and ``total``), ``work`` (J). A stance cut by the record counts
+        as far as it is recorded.
+
+    Examples
+    --------
+    >>> from inducedgait import analyze, example_trial
+    >>> work = work_table(analyze(example_trial(), body_mass=70.0))
+    >>> sorted(set(work.phase)), work.columns.tolist()[-3:]
+    (['push-off', 'stance'], ['source', 'part', 'work'])
+    """
+    time = result["time"].values
+    split = power_split(result)
+    joints = [str(j) for j in result.joint.values if str(j) in result.source.values]
+    muscles = result["joint_power"].sel(joint=joints).sum("joint").values
+    ankle = result["joint_power"].sel(joint="ankle").values
+    rows = []
+    for number, (first, last) in enumerate(_stances(result["contact"].values), start=1):
+        frames = np.arange(first, last)
+        second_half = frames[frames >= (first + last - 1) / 2]
+        phases = {"stance": frames, "push-off": second_half[ankle[second_half] > 0]}
+        for phase, chosen in phases.items():
+            if chosen.size < 2:
+                continue
+            # Trapezoids over the intervals whose two ends are both chosen frames.
+            inside = np.zeros(time.size, dtype=bool)
+            inside[chosen] = True
+            interval = np.diff(time) * (inside[:-1] & inside[1:])
+
+            def work(power: np.ndarray, interval: np.ndarray = interval) -> float:
+                return float(np.sum(interval * (power[:-1] + power[1:]) / 2))
+
+            start, end = float(time[chosen[0]]), float(time[chosen[-1]])
+            for source in split.source.values:
+                values = split.sel(source=source).values
+                for i, part in enumerate([*POWER_PARTS, "total"]):
+                    power = values.sum(axis=1) if part == "total" else values[:, i]
+                    rows.append((number, phase, start, end, str(source), part, work(power)))
+            rows.append((number, phase, start, end, "muscles", "total", work(muscles)))
+    columns = ["stance", "phase", "start", "end", "source", "part", "work"]
+    return pd.DataFrame(rows, columns=columns)

@@ -1,0 +1,46 @@
+"""The power split and work per phase."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from inducedgait import analyze, example_trial
+from inducedgait.summary import power_split, work_table
+
+
+@pytest.fixture(scope="module")
+def result():
+    return analyze(example_trial(), body_mass=70.0, cutoff=None)
+
+
+def test_the_parts_add_up_to_the_power_to_hat_and_leg(result):
+    split = power_split(result)
+    total = (result.power_linear + result.power_angular).sum("segment")
+    assert_allclose(split.sum("part"), total, rtol=1e-12, atol=1e-9)
+    # The HAT's horizontal part by hand from the stored numbers.
+    hat = result.sel(segment="hat")
+    by_hand = (
+        hat.segment_mass * hat.acceleration.sel(component="x") * hat.com_velocity.sel(component="x")
+    )
+    assert_allclose(split.sel(part="hat_horizontal"), by_hand, rtol=1e-12)
+
+
+def test_the_total_sources_work_over_stance_is_the_change_of_kinetic_energy(result):
+    # The example is consistent: the total induced motion is the measured one, so its power is
+    # dT/dt and its work over the (whole-trial) stance is T(end) - T(start).
+    speed = result.com_velocity
+    kinetic = 0.5 * (result.segment_mass * (speed**2).sum("component")) + 0.5 * (
+        result.segment_inertia * result.angular_velocity**2
+    )
+    kinetic = kinetic.sum("segment").values
+    work = work_table(result)
+    stance = work[(work.phase == "stance") & (work.source == "total") & (work.part == "total")]
+    # Trapezoid over 4 s at 100 Hz of a smooth power: ~1e-4 J against ΔT ~ 1 J.
+    assert_allclose(stance.work.item(), kinetic[-1] - kinetic[0], atol=2e-3)
+
+
+def test_muscle_work_is_the_integral_of_joint_power(result):
+    work = work_table(result)
+    muscles = work[(work.phase == "stance") & (work.source == "muscles")].work.item()
+    power = result.joint_power.sel(joint=["ankle", "knee", "hip"]).sum("joint").values
+    assert_allclose(muscles, np.trapezoid(power, result.time.values), rtol=1e-12)
