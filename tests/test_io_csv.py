@@ -499,7 +499,7 @@ def test_csv_bad_encoding(tmp_path: Path) -> None:
     with pytest.raises(InputError) as info:
         read_csv(path)
     assert info.value.file == str(path)
-    assert "not UTF-8 text (byte 0xfc at offset 3)" in str(info.value)
+    assert "not UTF-8 text (byte 0xfc at byte offset 3)" in str(info.value)
 
 
 def test_csv_binary_file(tmp_path: Path) -> None:

@@ -191,7 +191,7 @@ def test_bad_encoding(tmp_path: Path) -> None:
     with pytest.raises(ModelError) as info:
         read_model(path)
     assert info.value.file == str(path)
-    assert "not UTF-8 text (byte offset 3)" in str(info.value)
+    assert "not UTF-8 text (byte 0xfc at byte offset 3)" in str(info.value)
 
 
 def test_toml_syntax_error_gives_the_line(tmp_path: Path) -> None:

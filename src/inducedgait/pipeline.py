@@ -344,8 +344,8 @@ def _hip_index(leg: _Leg) -> int:
     return next(j for j, joint in enumerate(leg.body.joints) if joint.name == "hip")
 
 
-def _contralateral_load(leg: _Leg, other: _Leg) -> np.ndarray:
-    """Load of the other leg's hip on the HAT, from its inverse dynamics."""
+def _check_same_frames(leg: _Leg, other: _Leg) -> None:
+    """Both legs' tables must hold the same frames."""
     if other.trial.n_frames != leg.trial.n_frames or not np.allclose(
         other.trial.time, leg.trial.time, rtol=0, atol=1e-6
     ):
@@ -354,6 +354,11 @@ def _contralateral_load(leg: _Leg, other: _Leg) -> np.ndarray:
             file=other.trial.source,
             column="time",
         )
+
+
+def _contralateral_load(leg: _Leg, other: _Leg) -> np.ndarray:
+    """Load of the other leg's hip on the HAT, from its inverse dynamics."""
+    _check_same_frames(leg, other)
     moments, forces, _ = other.inverse_dynamics()
     hip = _hip_index(other)
     position = other.kinematics.joint_position[:, hip]
@@ -639,14 +644,7 @@ def _bilateral(
     leg: _Leg, other: _Leg, moments: np.ndarray | None, contact: str, cutoff: float | None
 ) -> tuple[Model, SegmentKinematics, np.ndarray, np.ndarray, np.ndarray | None, list[str]]:
     """Model, kinematics, contacts and joint moments of HAT and both legs (suffix ``_l``)."""
-    if other.trial.n_frames != leg.trial.n_frames or not np.allclose(
-        other.trial.time, leg.trial.time, rtol=0, atol=1e-6
-    ):
-        raise InputError(
-            f"the other leg's times differ from {leg.trial.source}'s; both must share the frames",
-            file=other.trial.source,
-            column="time",
-        )
+    _check_same_frames(leg, other)
     body = bilateral_model(leg.body, other.body)
     points = {**leg.trial.points}
     points |= {name + "_l": other.trial.points[name] for name in ("mtp", "ankle", "knee", "hip")}

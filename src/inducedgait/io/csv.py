@@ -12,11 +12,11 @@ from __future__ import annotations
 import csv
 import io
 import os
-from pathlib import Path
 
 import pandas as pd
 
 from ..errors import InputError
+from .files import read_text
 from .table import trial_from_frame
 from .trial import Trial
 
@@ -69,7 +69,7 @@ def read_csv(path: str | os.PathLike[str]) -> Trial:
     inducedgait.errors.InputError: no/such/walk.csv: no such file
     """
     name = str(path)
-    text = _read_text(Path(path), name)
+    text = read_text(path, kind="CSV")
     header = _check_rows(text, name)
     try:
         frame = pd.read_csv(
@@ -79,26 +79,6 @@ def read_csv(path: str | os.PathLike[str]) -> Trial:
         raise InputError(f"not a CSV table: {err}", file=name) from err
     frame.columns = pd.Index(header, dtype=object)
     return trial_from_frame(frame, source=name)
-
-
-def _read_text(path: Path, name: str) -> str:
-    """The file's text; OS and decoding failures as InputError."""
-    try:
-        return path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError as err:
-        raise InputError("no such file", file=name) from err
-    except IsADirectoryError as err:
-        raise InputError("is a folder, not a CSV file", file=name) from err
-    except PermissionError as err:
-        raise InputError("permission denied", file=name) from err
-    except UnicodeDecodeError as err:
-        raise InputError(
-            f"not UTF-8 text (byte 0x{err.object[err.start]:02x} at offset {err.start}); "
-            "save the table as UTF-8 CSV",
-            file=name,
-        ) from err
-    except OSError as err:
-        raise InputError(f"cannot read: {err.strerror or err}", file=name) from err
 
 
 def _check_rows(text: str, name: str) -> list[str]:

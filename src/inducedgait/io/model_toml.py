@@ -32,11 +32,11 @@ import math
 import os
 import tomllib
 from collections.abc import Mapping
-from pathlib import Path
 from typing import Any
 
 from ..errors import ModelError
 from ..model import ONE_LEG_POINTS, Model, one_leg_model
+from .files import read_text
 
 __all__ = ["model_from_mapping", "read_model", "read_toml"]
 
@@ -130,18 +130,7 @@ def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
     inducedgait.errors.ModelError: no/such/model.toml: no such file
     """
     name = str(path)
-    try:
-        text = Path(path).read_bytes().decode("utf-8-sig")
-    except FileNotFoundError as err:
-        raise ModelError("no such file", file=name) from err
-    except IsADirectoryError as err:
-        raise ModelError("is a folder, not a TOML file", file=name) from err
-    except PermissionError as err:
-        raise ModelError("permission denied", file=name) from err
-    except UnicodeDecodeError as err:
-        raise ModelError(f"not UTF-8 text (byte offset {err.start})", file=name) from err
-    except OSError as err:
-        raise ModelError(f"cannot read: {err.strerror or err}", file=name) from err
+    text = read_text(path, kind="TOML", error=ModelError)
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:

@@ -1,0 +1,62 @@
+"""Reading a text file with every OS and decoding failure as one clear error."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from ..errors import InducedGaitError, InputError
+
+__all__ = ["read_text"]
+
+
+def read_text(
+    path: str | os.PathLike[str], *, kind: str, error: type[InducedGaitError] = InputError
+) -> str:
+    """The UTF-8 text of a file (a byte-order mark is dropped).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    kind : str
+        What the file should be, for messages: ``"CSV"``, ``"TOML"``.
+    error : type, default InputError
+        The error to raise, with ``file=str(path)``.
+
+    Returns
+    -------
+    str
+        The file's text.
+
+    Raises
+    ------
+    InducedGaitError
+        Of type ``error``, if the file is missing, a folder, not readable or not UTF-8.
+
+    Examples
+    --------
+    >>> read_text("no/such/walk.csv", kind="CSV")
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.InputError: no/such/walk.csv: no such file
+    """
+    name = str(path)
+    try:
+        data = Path(path).read_bytes()
+    except FileNotFoundError as err:
+        raise error("no such file", file=name) from err
+    except IsADirectoryError as err:
+        raise error(f"is a folder, not a {kind} file", file=name) from err
+    except PermissionError as err:
+        raise error("permission denied", file=name) from err
+    except OSError as err:
+        raise error(f"cannot read: {err.strerror or err}", file=name) from err
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        raise error(
+            f"not UTF-8 text (byte 0x{data[err.start]:02x} at byte offset {err.start}); "
+            f"save it as UTF-8 {kind}",
+            file=name,
+        ) from err
