@@ -11,13 +11,19 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..errors import InputError
+from .c3d import read_c3d
 from .csv import read_csv
+from .opensim import read_trc_trial
 from .trial import Trial
 
 __all__ = ["READERS", "read_trial"]
 
 #: File suffix -> reader.
-READERS: dict[str, Callable[[str | os.PathLike], Trial]] = {".csv": read_csv}
+READERS: dict[str, Callable[[str | os.PathLike], Trial]] = {
+    ".csv": read_csv,
+    ".c3d": read_c3d,
+    ".trc": read_trc_trial,
+}
 
 
 def read_trial(path: str | os.PathLike) -> Trial:
@@ -26,7 +32,7 @@ def read_trial(path: str | os.PathLike) -> Trial:
     Parameters
     ----------
     path : str or path
-        A trial file; suffixes: ``.csv``.
+        A trial file; suffixes: ``.csv``, ``.c3d``, ``.trc`` (markers only).
 
     Returns
     -------
@@ -43,7 +49,7 @@ def read_trial(path: str | os.PathLike) -> Trial:
     >>> read_trial("walk.xyz")
     Traceback (most recent call last):
     ...
-    inducedgait.errors.InputError: walk.xyz: no reader for '.xyz' files; known: .csv
+    inducedgait.errors.InputError: walk.xyz: no reader for '.xyz' files; known: .csv, .c3d, .trc
     """
     suffix = Path(path).suffix.lower()
     reader = READERS.get(suffix)

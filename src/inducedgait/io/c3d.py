@@ -1,0 +1,363 @@
+"""Read a trial from a C3D file (markers and force plates) with ezc3d.
+
+The file is read by `ezc3d <https://github.com/pyomeca/ezc3d>`_ with its force-platform
+extraction (``ezc3d.c3d(path, extract_forceplat_data=True)``), which turns the analog channels
+of each plate (types 1–4) into force, moment and centre of pressure in the lab frame; nothing of
+that is re-derived here. Then:
+
+* marker coordinates are converted from ``POINT:UNITS`` (mm, cm or m) to metres;
+* frame times are ``i / POINT:RATE``, 0 at the first frame stored;
+* each plate's samples are at ``k / ANALOG:RATE``, sample 0 with frame 0 (the C3D layout);
+* a plate whose ``FORCE_PLATFORM:CORNERS`` are missing, zero or degenerate, whose
+  ``CAL_MATRIX`` is all zero where its type needs one (type 4), or whose force is not finite,
+  is **unusable**: it is left out and the notes say so; if ezc3d cannot extract the plates at
+  all, the error names the plate it trips on;
+
+and :func:`~inducedgait.io.markers.lab_trial` does the rest (marker map, gaps, sagittal frame,
+plates to frames and to feet).
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+from .markers import LabMarkers, lab_trial
+from .plates import Plate
+from .trial import Trial
+
+__all__ = ["POINT_UNITS", "read_c3d", "read_c3d_lab"]
+
+#: POINT:UNITS -> metres per unit.
+POINT_UNITS = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
+
+#: Plate types ezc3d extracts; the number of analog channels each uses.
+_PLATE_CHANNELS = {1: 6, 2: 6, 3: 8, 4: 6}
+
+#: Smallest plate side still taken for a real plate. Units: m.
+_MIN_PLATE_SIDE = 0.05
+
+
+def read_c3d(
+    path: str | os.PathLike[str],
+    *,
+    side: str = "right",
+    marker_map: str | os.PathLike[str] | Mapping[str, Any] | None = None,
+    max_gap: int = 10,
+    contact_threshold: float = 20.0,
+    progression: str | None = None,
+    start: float | None = None,
+    end: float | None = None,
+) -> Trial:
+    """Read one leg of a walking trial from a C3D file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The C3D file: markers in ``POINT`` (any of mm, cm, m), force plates in
+        ``FORCE_PLATFORM`` (types 1–4, as ezc3d extracts them).
+    side : {"right", "left"}, default "right"
+        The leg to read.
+    marker_map : str, path-like, mapping or None
+        Labels of the points (:func:`~inducedgait.io.markers.resolve_marker_map`): a TOML file,
+        a dict, or None for the built-in Plug-in Gait style map.
+    max_gap : int, default 10
+        Longest marker gap filled by cubic spline, in frames.
+    contact_threshold : float, default 20.0
+        A plate loads a foot where its vertical force exceeds this; below it the CoP is NaN and
+        the force 0. Units: N.
+    progression : str, optional
+        The lab axis of progression (``"+x"``, ``"-x"``, ``"+y"``, ``"-y"``, …); detected when
+        None.
+    start, end : float, optional
+        Keep only the frames with ``start <= time <= end``. Units: s.
+
+    Returns
+    -------
+    Trial
+        ``source`` = ``str(path)``; points in the sagittal frame (x forward, y up, ground at
+        y = 0), units: m; with plates, ``grf`` (units: N), ``cop`` (units: m) and ``contact`` of
+        that foot. ``notes`` say what was converted, filled, rotated and assigned.
+
+    Raises
+    ------
+    InputError
+        If the file is missing, not a C3D file, truncated or unreadable by ezc3d (naming the
+        file), lacks the mapped labels (listing the labels it has), has plates that ezc3d cannot
+        extract (naming the plate), or fails the checks of
+        :func:`~inducedgait.io.markers.lab_trial`.
+
+    Notes
+    -----
+    Plate data come at the analog rate and are averaged over one frame interval to the frame
+    times (:func:`~inducedgait.io.plates.average_to_frames`): a boxcar anti-aliasing filter,
+    −3 dB near 0.44 × the frame rate, that lowers sharp force peaks a little.
+
+    Examples
+    --------
+    >>> read_c3d("no/such/walk.c3d")
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.InputError: no/such/walk.c3d: no such file
+    """
+    markers, plates, plate_notes = read_c3d_lab(path)
+    return lab_trial(
+        markers,
+        plates,
+        side=side,
+        marker_map=marker_map,
+        max_gap=max_gap,
+        contact_threshold=contact_threshold,
+        progression=progression,
+        start=start,
+        end=end,
+        plate_notes=plate_notes,
+    )
+
+
+def read_c3d_lab(
+    path: str | os.PathLike[str],
+) -> tuple[LabMarkers, tuple[Plate, ...], tuple[str, ...]]:
+    """Read a C3D file's markers and usable force plates in the lab frame, in SI units.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The C3D file.
+
+    Returns
+    -------
+    markers : LabMarkers
+        All points by label, lab frame, missing samples NaN. Units: s, m.
+    plates : tuple of Plate
+        The usable plates at the analog rate, lab frame, as ezc3d gives them (force on the
+        plate). Units: s, N, m.
+    notes : tuple of str
+        About the plates: how many, their rate, which are unusable and why.
+
+    Raises
+    ------
+    InputError
+        As :func:`read_c3d`, for the file itself.
+
+    Examples
+    --------
+    >>> read_c3d_lab("walk.c3d")
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.InputError: walk.c3d: no such file
+    """
+    name = str(path)
+    file = Path(path)
+    if not file.exists():
+        raise InputError("no such file", file=name)
+    if file.is_dir():
+        raise InputError("is a folder, not a C3D file", file=name)
+    try:
+        import ezc3d
+    except ImportError as err:  # pragma: no cover - ezc3d is a dependency
+        raise InputError("reading C3D files needs ezc3d (pip install ezc3d)", file=name) from err
+    plate_error: Exception | None = None
+    try:
+        c3d = ezc3d.c3d(name, extract_forceplat_data=True)
+    except Exception as first:  # ezc3d raises OSError, RuntimeError, ValueError, …
+        try:
+            c3d = ezc3d.c3d(name)
+        except Exception as err:
+            raise InputError(f"not a readable C3D file ({_reason(err)})", file=name) from err
+        plate_error = first  # the file reads, its plates do not
+    parameters = c3d["parameters"]
+    points = np.asarray(c3d["data"]["points"], dtype=np.float64)
+    _check_complete(c3d, points, file, name)
+    labels = _labels(parameters, "POINT")
+    n_frames = points.shape[2]
+    if len(labels) != points.shape[1]:
+        raise InputError(
+            f"POINT:LABELS has {len(labels)} labels for {points.shape[1]} points", file=name
+        )
+    rate = float(c3d["header"]["points"]["frame_rate"])
+    if not rate > 0:
+        raise InputError(f"point rate is {rate} Hz", file=name)
+    positions = np.moveaxis(points[:3], (0, 1, 2), (2, 1, 0))  # (n_frames, n_points, 3)
+    scale, unit_note = _point_scale(parameters, positions, name)
+    markers = LabMarkers(
+        time=np.arange(n_frames) / rate,
+        labels=tuple(labels),
+        positions=np.ascontiguousarray(positions * scale),
+        source=name,
+        notes=(unit_note,),
+    )
+    plates, notes = _plates(c3d, name, scale, plate_error)
+    return markers, plates, notes
+
+
+def _reason(err: Exception) -> str:
+    """ezc3d's message on one line."""
+    text = " ".join(str(err).split()) or type(err).__name__
+    return text.removesuffix(": iostream error")
+
+
+def _check_complete(c3d: Any, points: np.ndarray, file: Path, name: str) -> None:
+    """Raise if the file holds fewer frames, or fewer bytes, than its own header promises.
+
+    ezc3d reads a truncated file without complaint and shortens its header to what it read, so
+    the promise is read from the file's first 512-byte block (C3D header words 2–5 and 9).
+    """
+    with file.open("rb") as handle:
+        block = handle.read(512)
+        handle.seek(max(0, (block[0] - 1) * 512 + 3) if block else 0)
+        processor = handle.read(1)
+    if len(block) < 20:
+        raise InputError(f"truncated C3D file: {len(block)} bytes", file=name)
+    order = ">" if processor == bytes([86]) else "<"  # 86: MIPS, big-endian; 84, 85: Intel, DEC
+    n_points, n_analog, first, last = struct.unpack_from(f"{order}4H", block, 2)
+    (data_start,) = struct.unpack_from(f"{order}H", block, 16)
+    try:
+        floats = float(c3d["parameters"]["POINT"]["SCALE"]["value"][0]) < 0
+    except (KeyError, IndexError, TypeError):
+        floats = True
+    promised = last - first + 1
+    frame_bytes = (4 if floats else 2) * (4 * n_points + n_analog)
+    needed = (data_start - 1) * 512 + promised * frame_bytes
+    size = file.stat().st_size
+    if points.shape[2] < promised or size < needed:
+        raise InputError(
+            f"truncated C3D file: its header promises {promised} frames ({needed} bytes), the "
+            f"file has {size} bytes",
+            file=name,
+        )
+
+
+def _labels(parameters: Any, group: str) -> list[str]:
+    """LABELS, LABELS2, … of a parameter group, in order."""
+    found: list[str] = []
+    key = "LABELS"
+    i = 1
+    while key in parameters[group]:
+        found.extend(str(label).strip() for label in parameters[group][key]["value"])
+        i += 1
+        key = f"LABELS{i}"
+    return found
+
+
+def _point_scale(parameters: Any, positions: np.ndarray, name: str) -> tuple[float, str]:
+    """Metres per unit of the points, and the note that says so."""
+    values = parameters["POINT"].get("UNITS", {}).get("value", [])
+    unit = str(values[0]).strip() if len(values) else ""
+    if unit.lower() in POINT_UNITS:
+        factor = POINT_UNITS[unit.lower()]
+        if factor == 1.0:
+            return 1.0, "points in m (POINT:UNITS)"
+        return factor, f"points in {unit} (POINT:UNITS): converted to m"
+    if unit:
+        raise InputError(f"POINT:UNITS is {unit!r}; known: {', '.join(POINT_UNITS)}", file=name)
+    valid = positions[np.isfinite(positions).all(axis=2) & (positions != 0).any(axis=2)]
+    typical = float(np.median(np.abs(valid))) if valid.size else 0.0
+    if typical > 20.0:
+        return 1e-3, f"POINT:UNITS missing: points taken as mm (median |coordinate| {typical:.0f})"
+    return 1.0, f"POINT:UNITS missing: points taken as m (median |coordinate| {typical:.3g})"
+
+
+def _plates(
+    c3d: Any, name: str, scale: float, error: Exception | None
+) -> tuple[tuple[Plate, ...], tuple[str, ...]]:
+    """The usable force plates, in N and m, and notes about them.
+
+    `error` is ezc3d's, if it read the file but failed to extract the plates.
+    """
+    parameters = c3d["parameters"]
+    group = parameters.get("FORCE_PLATFORM")
+    used = group.get("USED", {}).get("value", [0]) if group is not None else [0]
+    n_plates = int(used[0]) if len(used) else 0
+    if n_plates == 0:
+        return (), ("the C3D file has no force plates (FORCE_PLATFORM:USED = 0)",)
+    if error is not None:
+        i_plate, problem = _diagnose(group, n_plates)
+        raise InputError(
+            f"force plate {i_plate}: {problem}; ezc3d cannot extract the plates ({_reason(error)})",
+            file=name,
+        ) from error
+    extracted = c3d["data"]["platform"]
+    analog_rate = float(c3d["header"]["analogs"]["frame_rate"])
+    types = np.asarray(group["TYPE"]["value"]).ravel()
+    plates = []
+    unusable = []
+    for i_plate, platform in enumerate(extracted, start=1):
+        label = f"force plate {i_plate}"
+        problem = _unusable(platform, int(types[i_plate - 1]))
+        if problem:
+            unusable.append(f"{label} ({problem})")
+            continue
+        unit = str(platform["unit_force"]).strip()
+        if unit not in ("N", ""):
+            raise InputError(f"{label}: force units {unit!r}; expected N", file=name)
+        force = np.asarray(platform["force"], dtype=np.float64).T
+        cop = np.asarray(platform["center_of_pressure"], dtype=np.float64).T * scale
+        cop[~np.isfinite(cop).all(axis=1)] = np.nan
+        corners = np.asarray(platform["corners"], dtype=np.float64).T * scale
+        plates.append(
+            Plate(
+                name=label,
+                time=np.arange(force.shape[0]) / analog_rate,
+                force=force,
+                cop=cop,
+                corners=corners,
+            )
+        )
+    notes = [
+        f"{len(plates)} force plate(s) at {analog_rate:g} Hz (ezc3d), averaged to the frame "
+        "times over one frame interval (boxcar anti-aliasing, −3 dB near 0.44 × the frame rate)"
+    ]
+    if unusable:
+        notes.append(f"unusable force plate(s), left out: {'; '.join(unusable)}")
+    return tuple(plates), tuple(notes)
+
+
+def _unusable(platform: Mapping[str, Any], plate_type: int) -> str:
+    """Why an extracted plate cannot be used, or ``""``."""
+    corners = np.asarray(platform["corners"], dtype=np.float64)
+    if corners.shape != (3, 4) or not np.isfinite(corners).all():
+        return "FORCE_PLATFORM:CORNERS missing or not finite"
+    sides = np.linalg.norm(corners[:, [0, 0]] - corners[:, [1, 3]], axis=0)
+    unit = str(platform.get("unit_position", "m")).strip().lower()
+    sides = sides * POINT_UNITS.get(unit, 1.0)
+    if not (sides > _MIN_PLATE_SIDE).all():
+        return "FORCE_PLATFORM:CORNERS zero or degenerate: no calibration"
+    if plate_type == 4 and not np.any(np.asarray(platform["cal_matrix"])):
+        return "type 4 with an all-zero FORCE_PLATFORM:CAL_MATRIX: no calibration"
+    force = np.asarray(platform["force"], dtype=np.float64)
+    if not np.isfinite(force).all():
+        return "its force is not finite"
+    return ""
+
+
+def _diagnose(group: Mapping[str, Any], n_plates: int) -> tuple[int, str]:
+    """The first plate whose FORCE_PLATFORM parameters cannot be extracted, and why."""
+
+    def values(key: str) -> np.ndarray:
+        entry = group.get(key)
+        return np.asarray(entry["value"]).ravel() if entry is not None else np.empty(0)
+
+    types = values("TYPE")
+    for i_plate in range(n_plates):
+        number = i_plate + 1
+        if types.size <= i_plate:
+            return number, f"FORCE_PLATFORM:TYPE has {types.size} values for {n_plates} plates"
+        plate_type = int(types[i_plate])
+        if plate_type not in _PLATE_CHANNELS:
+            return number, f"type {plate_type} is not supported"
+        if values("CORNERS").size < 12 * number:
+            return number, "FORCE_PLATFORM:CORNERS missing or too short"
+        if values("ORIGIN").size < 3 * number:
+            return number, "FORCE_PLATFORM:ORIGIN missing or too short"
+        if values("CHANNEL").size < _PLATE_CHANNELS[plate_type] * number:
+            return number, "FORCE_PLATFORM:CHANNEL missing or too short"
+        if plate_type == 4 and values("CAL_MATRIX").size < 36 * number:
+            return number, "FORCE_PLATFORM:CAL_MATRIX missing or too short for type 4"
+    return 1, "the FORCE_PLATFORM parameters are inconsistent"

@@ -1,0 +1,783 @@
+"""Lab markers to trial points: marker maps, the Harrington hip, and the lab → trial assembly.
+
+**Marker maps.** Each trial point of one side (``mtp, ankle, knee, hip, shoulder``, and for
+telling plates apart the optional ``heel`` and ``toe``) is looked up by label. The built-in map
+(:data:`BUILT_IN`) lists, per point, labels of Plug-in Gait and of a few other common marker
+sets, joint centres first, with ``{S}`` standing for ``R`` or ``L``; the first label the file
+has is used. Labels match exactly, or else ignoring case and a ``Subject:`` prefix. The hip is
+the file's hip-joint centre (``RHJC``) if it has one, else the regression of Harrington et al.
+(2007) from the pelvis markers (:func:`harrington_hip`). A user map, as a TOML file or the
+equivalent dict, replaces the built-in labels of the points it names::
+
+    [right]
+    mtp = "R_TOE"                           # one label
+    ankle = ["RANK", "RLMAL"]               # the first of these the file has
+    knee = { mean = ["RKNE", "RKNM"] }      # the midpoint of these (lateral, medial)
+    hip = "harrington"                      # from the [pelvis] markers
+    [left]
+    mtp = "L_TOE"
+    [pelvis]                                # for the Harrington hip
+    rasi = "R.ASIS"
+    lasi = "L.ASIS"
+    sacrum = "V.Sacral"                     # or rpsi and lpsi, whose midpoint is used
+
+**Assembly** (:func:`lab_trial`), shared by the C3D and TRC readers: trim → fill gaps
+(:mod:`~inducedgait.io.gaps`) → joint points → vertical axis and progression
+(:mod:`~inducedgait.io.sagittal`) → plates to the frame rate, rotated, ground at y = 0, assigned
+to the feet (:mod:`~inducedgait.io.plates`) → the trial table, checked by
+:func:`~inducedgait.io.table.trial_from_frame`. Every step that changes the data says so in
+``Trial.notes``.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..errors import InputError
+from .gaps import fill_gaps
+from .plates import Plate, assign_plates, average_to_frames, outline_distance, rotate_plate
+from .sagittal import (
+    describe_rotation,
+    progression_axis,
+    sagittal_rotation,
+    to_sagittal,
+    vertical_axis,
+)
+from .table import trial_from_frame
+from .trial import POINTS, Trial
+
+__all__ = [
+    "BUILT_IN",
+    "FOOT_POINTS",
+    "PELVIS_BUILT_IN",
+    "SIDES",
+    "LabMarkers",
+    "harrington_hip",
+    "lab_trial",
+    "read_marker_map",
+    "resolve_marker_map",
+]
+
+#: The sides a trial can be read for, and their label letters.
+SIDES = MappingProxyType({"right": "R", "left": "L"})
+
+#: Optional foot points that help tell which plate is under which foot.
+FOOT_POINTS = ("heel", "toe")
+
+#: Built-in labels per point, ``{S}`` = ``R`` or ``L``, in order of preference.
+BUILT_IN: Mapping[str, tuple[str, ...]] = MappingProxyType(
+    {
+        "mtp": ("{S}TOE", "{S}MT2", "{S}MTH2", "{S}MT1", "{S}MT5", "{S}MTH5", "{S}.Toe.Lat"),
+        "ankle": ("{S}AJC", "{S}ANK", "{S}LMAL", "{S}LM", "{S}.Ankle.Lat", "{S}.Ankle"),
+        "knee": ("{S}KJC", "{S}KNE", "{S}LFE", "{S}LEP", "{S}.Knee.Lat", "{S}.Knee"),
+        "hip": ("{S}HJC", "{S}.HJC", "harrington"),
+        "shoulder": ("{S}SHO", "{S}ACR", "{S}.Acromium", "{S}.Acromion", "{S}.Shoulder"),
+        "heel": ("{S}HEE", "{S}HEEL", "{S}CAL", "{S}.Heel"),
+        "toe": ("{S}.Toe.Tip", "{S}HLX", "{S}TT"),
+    }
+)
+
+#: Built-in pelvis labels for the Harrington hip.
+PELVIS_BUILT_IN: Mapping[str, tuple[str, ...]] = MappingProxyType(
+    {
+        "rasi": ("RASI", "RASIS", "R.ASIS"),
+        "lasi": ("LASI", "LASIS", "L.ASIS"),
+        "sacrum": ("SACR", "SACRUM", "V.Sacral", "S1"),
+        "rpsi": ("RPSI", "RPSIS", "R.PSIS"),
+        "lpsi": ("LPSI", "LPSIS", "L.PSIS"),
+    }
+)
+
+#: The token that asks for the Harrington hip.
+_HARRINGTON = "harrington"
+
+#: Where the heel and toe are, when no marker gives them: behind the ankle and ahead of the mtp
+#: by these fractions of the ankle → mtp distance (a foot of ~0.14 m: heel ~6 cm behind the
+#: ankle, toe tip ~5 cm ahead of the mtp).
+_HEEL_BEHIND_ANKLE = 0.45
+_TOE_AHEAD_OF_MTP = 0.35
+
+#: A plate whose loaded CoP lies farther than this outside its outline is mis-calibrated. Units: m.
+_COP_OUTSIDE = 0.02
+
+#: Longest list of labels quoted in a message.
+_MAX_LISTED = 40
+
+
+@dataclass(frozen=True)
+class LabMarkers:
+    """Marker trajectories in the lab frame, in metres, as a reader found them.
+
+    Parameters
+    ----------
+    time : ndarray, shape (n_frames,)
+        Frame times, constant rate. Units: s.
+    labels : tuple of str
+        Marker labels as in the file.
+    positions : ndarray, shape (n_frames, n_markers, 3)
+        Lab coordinates; missing samples NaN (or ``0, 0, 0`` as some files write them).
+        Units: m.
+    source : str
+        The file, for messages.
+    notes : tuple of str
+        What the reader did (units converted, …).
+    frame_offset : int
+        The file's index of the first frame here (after trimming).
+
+    Examples
+    --------
+    >>> markers = LabMarkers(np.arange(3) / 100.0, ("RANK",), np.zeros((3, 1, 3)), "walk.c3d")
+    >>> markers.n_frames
+    3
+    """
+
+    time: np.ndarray
+    labels: tuple[str, ...]
+    positions: np.ndarray
+    source: str = "<markers>"
+    notes: tuple[str, ...] = ()
+    frame_offset: int = 0
+
+    @property
+    def n_frames(self) -> int:
+        """Number of frames.
+
+        Examples
+        --------
+        >>> LabMarkers(np.arange(4.0), (), np.zeros((4, 0, 3))).n_frames
+        4
+        """
+        return int(self.time.shape[0])
+
+
+def harrington_hip(
+    rasi: np.ndarray, lasi: np.ndarray, sacrum: np.ndarray, *, side: str
+) -> np.ndarray:
+    """The hip-joint centre of Harrington et al. (2007) from three pelvis markers.
+
+    Parameters
+    ----------
+    rasi, lasi : ndarray, shape (n_frames, 3)
+        Right and left anterior superior iliac spines. Units: m.
+    sacrum : ndarray, shape (n_frames, 3)
+        The sacral marker, or the midpoint of the two posterior iliac spines. Units: m.
+    side : {"right", "left"}
+        Which hip.
+
+    Returns
+    -------
+    ndarray, shape (n_frames, 3)
+        The hip-joint centre, in the markers' frame. Units: m.
+
+    Notes
+    -----
+    In the pelvic frame (origin at the ASIS midpoint; z from the left to the right ASIS; x
+    anterior, normal to z in the plane of the three markers; y = z × x superior), with the
+    pelvic width PW (ASIS to ASIS) and depth PD (the sacrum's distance behind the ASIS midpoint
+    along x), the hip lies at x = −(0.24 PD + 9.9 mm), y = −(0.30 PW + 10.9 mm),
+    z = ±(0.33 PW + 7.3 mm) (Harrington, Zavatsky, Lawson, Yuan & Theologis 2007, J Biomech
+    40:595–602, the regression on PW and PD). It is the regression of ../shared's marker files.
+
+    Examples
+    --------
+    A pelvis 0.25 m wide and 0.18 m deep, facing +x, z to the right:
+
+    >>> rasi, lasi = np.array([[0.0, 1.0, 0.125]]), np.array([[0.0, 1.0, -0.125]])
+    >>> harrington_hip(rasi, lasi, np.array([[-0.18, 1.0, 0.0]]), side="right").round(4)
+    array([[-0.0531,  0.9141,  0.0898]])
+    """
+    rasi, lasi, sacrum = (np.asarray(a, dtype=np.float64) for a in (rasi, lasi, sacrum))
+    middle = (rasi + lasi) / 2
+    across = rasi - lasi
+    width = np.linalg.norm(across, axis=-1, keepdims=True)
+    lateral = across / width
+    behind = middle - sacrum
+    forward = behind - np.sum(behind * lateral, axis=-1, keepdims=True) * lateral
+    depth = np.linalg.norm(forward, axis=-1, keepdims=True)
+    forward = forward / depth
+    up = np.cross(lateral, forward)
+    sign = 1.0 if side == "right" else -1.0
+    return (
+        middle
+        - (0.24 * depth + 0.0099) * forward
+        - (0.30 * width + 0.0109) * up
+        + sign * (0.33 * width + 0.0073) * lateral
+    )
+
+
+def read_marker_map(path: str | os.PathLike[str]) -> dict[str, dict[str, Any]]:
+    """Read a marker map from a TOML file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The TOML file: tables ``[right]``, ``[left]`` (point -> label, list of labels, or
+        ``{ mean = [labels] }``) and ``[pelvis]`` (``rasi, lasi, sacrum, rpsi, lpsi``), as in the
+        module docstring.
+
+    Returns
+    -------
+    dict
+        The checked map, e.g. ``{"right": {"mtp": "R_TOE"}}``.
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read, is not TOML, or names an unknown table, point or value;
+        ``key`` says where, e.g. ``right.mtp``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = Path(folder) / "map.toml"
+    ...     _ = path.write_text('[right]\\nmtp = "R_TOE"\\n')
+    ...     read_marker_map(path)
+    {'right': {'mtp': 'R_TOE'}}
+    """
+    name = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError as err:
+        raise InputError("no such marker-map file", file=name) from err
+    except (OSError, UnicodeDecodeError) as err:
+        raise InputError(f"cannot read the marker map: {err}", file=name) from err
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise InputError(f"not a TOML file: {err}", file=name) from err
+    _check_map(data, name)
+    return data
+
+
+def _check_map(data: Mapping[str, Any], source: str) -> None:
+    """Raise on an unknown table, point or value of a user marker map."""
+    if not isinstance(data, Mapping):
+        raise InputError(f"a marker map is a table, got {type(data).__name__}", file=source)
+    for table, entries in data.items():
+        if table not in (*SIDES, "pelvis"):
+            raise InputError(
+                "unknown table; a marker map has [right], [left] and [pelvis]",
+                file=source,
+                key=str(table),
+            )
+        if not isinstance(entries, Mapping):
+            raise InputError("must be a table", file=source, key=str(table))
+        allowed = PELVIS_BUILT_IN if table == "pelvis" else BUILT_IN
+        for point, value in entries.items():
+            key = f"{table}.{point}"
+            if point not in allowed:
+                raise InputError(
+                    f"unknown point; known: {', '.join(allowed)}", file=source, key=key
+                )
+            if isinstance(value, str) and value:
+                continue
+            if (
+                isinstance(value, list)
+                and value
+                and all(isinstance(label, str) and label for label in value)
+            ):
+                continue
+            if (
+                table != "pelvis"
+                and isinstance(value, Mapping)
+                and list(value) == ["mean"]
+                and isinstance(value["mean"], list)
+                and value["mean"]
+                and all(isinstance(label, str) and label for label in value["mean"])
+            ):
+                continue
+            raise InputError(
+                f"must be a label, a list of labels or {{ mean = [labels] }}, got {value!r}",
+                file=source,
+                key=key,
+            )
+
+
+def resolve_marker_map(
+    marker_map: str | os.PathLike[str] | Mapping[str, Any] | None, side: str
+) -> tuple[dict[str, tuple[str | tuple[str, ...], ...]], dict[str, tuple[str, ...]]]:
+    """The candidate labels of every point of one side, built-in ones replaced by the user's.
+
+    Parameters
+    ----------
+    marker_map : str, path-like, mapping or None
+        A TOML file (:func:`read_marker_map`), the same as a dict, or None for the built-in map.
+    side : {"right", "left"}
+        The side whose points are wanted.
+
+    Returns
+    -------
+    points : dict of str to tuple
+        Point (``mtp, ankle, knee, hip, shoulder, heel, toe``) -> candidates in order; a
+        candidate is a label, a tuple of labels (their midpoint), or ``"harrington"`` (hip).
+    pelvis : dict of str to tuple of str
+        ``rasi, lasi, sacrum, rpsi, lpsi`` -> candidate labels.
+
+    Raises
+    ------
+    InputError
+        If `side` is not ``"right"`` or ``"left"``, or the user map is bad.
+
+    Examples
+    --------
+    >>> points, pelvis = resolve_marker_map({"left": {"knee": {"mean": ["LKNE", "LKNM"]}}}, "left")
+    >>> points["knee"], points["ankle"][:2], pelvis["sacrum"][0]
+    ((('LKNE', 'LKNM'),), ('LAJC', 'LANK'), 'SACR')
+    """
+    if side not in SIDES:
+        raise InputError(f"side must be 'right' or 'left', got {side!r}")
+    if marker_map is None:
+        user: Mapping[str, Any] = {}
+    elif isinstance(marker_map, Mapping):
+        _check_map(marker_map, "<marker map>")
+        user = marker_map
+    else:
+        user = read_marker_map(marker_map)
+    letter = SIDES[side]
+    points: dict[str, tuple[str | tuple[str, ...], ...]] = {
+        point: tuple(label.replace("{S}", letter) for label in labels)
+        for point, labels in BUILT_IN.items()
+    }
+    for point, value in user.get(side, {}).items():
+        if isinstance(value, str):
+            points[point] = (value,)
+        elif isinstance(value, list):
+            points[point] = tuple(value)
+        else:
+            points[point] = (tuple(value["mean"]),)
+    pelvis = dict(PELVIS_BUILT_IN)
+    for point, value in user.get("pelvis", {}).items():
+        pelvis[point] = (value,) if isinstance(value, str) else tuple(value)
+    return points, pelvis
+
+
+class _Labels:
+    """Find labels in a file's label list: exactly, else ignoring case and a ``Subject:`` prefix."""
+
+    def __init__(self, labels: Sequence[str]) -> None:
+        self.labels = list(labels)
+        self.exact = {label: i for i, label in enumerate(self.labels)}
+        loose: dict[str, list[int]] = {}
+        for i, label in enumerate(self.labels):
+            loose.setdefault(label.rsplit(":", 1)[-1].strip().casefold(), []).append(i)
+        self.loose = loose
+
+    def find(self, label: str) -> int | None:
+        if label in self.exact:
+            return self.exact[label]
+        found = self.loose.get(label.rsplit(":", 1)[-1].strip().casefold(), [])
+        return found[0] if len(found) == 1 else None
+
+    def listing(self) -> str:
+        shown = ", ".join(self.labels[:_MAX_LISTED])
+        more = (
+            f", … ({len(self.labels) - _MAX_LISTED} more)" if len(self.labels) > _MAX_LISTED else ""
+        )
+        return (shown + more) if self.labels else "none"
+
+
+def _pick(
+    labels: _Labels, candidates: tuple[str | tuple[str, ...], ...]
+) -> str | tuple[str, ...] | None:
+    """The first candidate whose labels the file has, as the file spells them."""
+    for candidate in candidates:
+        if candidate == _HARRINGTON:
+            return _HARRINGTON
+        group = (candidate,) if isinstance(candidate, str) else candidate
+        found = [labels.find(label) for label in group]
+        if all(i is not None for i in found):
+            spelled = tuple(labels.labels[i] for i in found if i is not None)
+            return spelled[0] if isinstance(candidate, str) else spelled
+    return None
+
+
+def _pick_pelvis(labels: _Labels, pelvis: dict[str, tuple[str, ...]]) -> dict[str, str] | None:
+    """The pelvis labels for the Harrington hip: rasi, lasi and sacrum (or rpsi + lpsi)."""
+    found = {key: _pick(labels, candidates) for key, candidates in pelvis.items()}
+    if found["rasi"] is None or found["lasi"] is None:
+        return None
+    if found["sacrum"] is not None:
+        return {key: found[key] for key in ("rasi", "lasi", "sacrum")}  # type: ignore[misc]
+    if found["rpsi"] is not None and found["lpsi"] is not None:
+        return {key: found[key] for key in ("rasi", "lasi", "rpsi", "lpsi")}  # type: ignore[misc]
+    return None
+
+
+def _describe(candidate: str | tuple[str, ...]) -> str:
+    return candidate if isinstance(candidate, str) else f"mean of {' + '.join(candidate)}"
+
+
+def _wanted(candidates: tuple[str | tuple[str, ...], ...]) -> str:
+    return ", ".join(_describe(c) for c in candidates if c != _HARRINGTON)
+
+
+def lab_trial(
+    markers: LabMarkers,
+    plates: Sequence[Plate] = (),
+    *,
+    side: str = "right",
+    marker_map: str | os.PathLike[str] | Mapping[str, Any] | None = None,
+    max_gap: int = 10,
+    contact_threshold: float = 20.0,
+    progression: str | None = None,
+    start: float | None = None,
+    end: float | None = None,
+    plate_notes: Sequence[str] = (),
+) -> Trial:
+    """Turn lab markers and plates into the trial of one leg (sagittal frame, SI).
+
+    Parameters
+    ----------
+    markers : LabMarkers
+        The file's markers in metres, lab frame.
+    plates : sequence of Plate, default ()
+        Force plates in the same lab frame, force on the body or on the plate (the sign is
+        found from the vertical component), at their own rate.
+    side : {"right", "left"}, default "right"
+        The leg to analyse.
+    marker_map : str, path-like, mapping or None
+        See :func:`resolve_marker_map`.
+    max_gap : int, default 10
+        Longest marker gap filled, in frames (:func:`~inducedgait.io.gaps.fill_gaps`).
+    contact_threshold : float, default 20.0
+        A plate loads a foot where its vertical force exceeds this. Units: N.
+    progression : str, optional
+        The lab axis of progression (``"+x"``, ``"-y"``, …); detected when None.
+    start, end : float, optional
+        Keep only the frames with ``start <= time <= end``. Units: s.
+    plate_notes : sequence of str, default ()
+        The reader's notes about the plates (how many, their rate, which are unusable).
+
+    Returns
+    -------
+    Trial
+        Points of `side` in the sagittal frame (x forward, y up, ground at y = 0); with plates,
+        that foot's ``grf`` (units: N), ``cop`` (units: m, NaN without contact) and
+        ``contact``. ``notes`` say what was converted, filled, rotated and assigned.
+
+    Raises
+    ------
+    InputError
+        For a missing marker (the message lists the file's labels), an unfillable gap, an
+        undetectable vertical or progression, a plate whose force is not vertical or whose CoP
+        lies outside it, bad options, or a table that fails
+        :func:`~inducedgait.io.table.trial_from_frame`.
+
+    Examples
+    --------
+    A leg standing still on nothing (no plates), in a lab with z up, facing −y:
+
+    >>> leg = {"RTOE": [0.0, -0.25, 0.03], "RANK": [0.0, -0.1, 0.08], "RKNE": [0.0, -0.12, 0.5],
+    ...        "RHJC": [0.0, -0.1, 0.93], "RSHO": [0.0, -0.12, 1.5]}
+    >>> positions = np.tile(np.array(list(leg.values())), (5, 1, 1))
+    >>> markers = LabMarkers(np.arange(5) / 100.0, tuple(leg), positions, "stand.c3d")
+    >>> trial = lab_trial(markers)
+    >>> trial.points["mtp"][0]
+    array([0.25, 0.03])
+    >>> trial.notes[1].startswith("standing: the pelvis moves 0.00 m/s")
+    True
+    """
+    source = markers.source
+    if isinstance(max_gap, bool) or not isinstance(max_gap, int | np.integer) or max_gap < 0:
+        raise InputError(f"max_gap must be a whole number of frames >= 0, got {max_gap!r}")
+    if (
+        isinstance(contact_threshold, bool)
+        or not isinstance(contact_threshold, int | float | np.floating | np.integer)
+        or not np.isfinite(contact_threshold)
+        or contact_threshold < 0
+    ):
+        raise InputError(f"contact threshold must be >= 0 N, got {contact_threshold!r}")
+    markers = _trim(markers, start, end)
+    time, offset = markers.time, markers.frame_offset
+    labels = _Labels(markers.labels)
+    other = "left" if side == "right" else "right"
+    wanted, pelvis_map = resolve_marker_map(marker_map, side)
+    other_wanted, _ = resolve_marker_map(marker_map, other)
+
+    chosen: dict[str, str | tuple[str, ...]] = {}
+    missing = []
+    for point in POINTS:
+        candidate = _pick(labels, wanted[point])
+        if candidate is None:
+            missing.append(f"{side} {point} ({_wanted(wanted[point])})")
+        else:
+            chosen[point] = candidate
+    pelvis = _pick_pelvis(labels, pelvis_map)
+    if chosen.get("hip") == _HARRINGTON and pelvis is None:
+        del chosen["hip"]
+        missing.append(
+            f"{side} hip ({_wanted(wanted['hip'])}, or for Harrington et al. 2007 "
+            f"{'/'.join(pelvis_map['rasi'])}, {'/'.join(pelvis_map['lasi'])} and "
+            f"{'/'.join(pelvis_map['sacrum'])} or {'/'.join(pelvis_map['rpsi'])} + "
+            f"{'/'.join(pelvis_map['lpsi'])})"
+        )
+    if missing:
+        raise InputError(
+            f"no marker for {'; '.join(missing)}; the file's labels: {labels.listing()}; give a "
+            "marker map to name them",
+            file=source,
+        )
+    optional = {(side, point): _pick(labels, wanted[point]) for point in FOOT_POINTS} | {
+        (other, point): _pick(labels, other_wanted[point])
+        for point in ("ankle", "mtp", *FOOT_POINTS)
+    }
+    optional = {key: value for key, value in optional.items() if value not in (None, _HARRINGTON)}
+
+    def group(candidate: str | tuple[str, ...]) -> tuple[str, ...]:
+        return (candidate,) if isinstance(candidate, str) else candidate
+
+    required_labels = {
+        label for point, c in chosen.items() if c != _HARRINGTON for label in group(c)
+    }
+    if chosen["hip"] == _HARRINGTON and pelvis is not None:
+        required_labels |= set(pelvis.values())
+    optional_labels = {label for c in optional.values() for label in group(c)} - required_labels
+    trajectories = {
+        label: markers.positions[:, labels.find(label)]  # type: ignore[index]
+        for label in sorted(required_labels | optional_labels)
+    }
+    filled, gap_notes = fill_gaps(
+        time,
+        trajectories,
+        max_gap=int(max_gap),
+        required=required_labels,
+        source=source,
+        frame_offset=offset,
+    )
+
+    def position(candidate: str | tuple[str, ...]) -> np.ndarray:
+        return np.mean([filled[label] for label in group(candidate)], axis=0)
+
+    lab = {point: position(c) for point, c in chosen.items() if c != _HARRINGTON}
+    used = [f"{point} ← {_describe(c)}" for point, c in chosen.items() if c != _HARRINGTON]
+    if chosen["hip"] == _HARRINGTON:
+        assert pelvis is not None
+        sacrum = (
+            filled[pelvis["sacrum"]]
+            if "sacrum" in pelvis
+            else (filled[pelvis["rpsi"]] + filled[pelvis["lpsi"]]) / 2
+        )
+        lab["hip"] = harrington_hip(
+            filled[pelvis["rasi"]], filled[pelvis["lasi"]], sacrum, side=side
+        )
+        back = pelvis.get("sacrum") or f"{pelvis['rpsi']} + {pelvis['lpsi']}"
+        used.insert(
+            3,
+            f"hip ← Harrington et al. (2007) from {pelvis['rasi']}, {pelvis['lasi']}, {back}",
+        )
+    foot_lab = {
+        (side, "ankle"): lab["ankle"],
+        (side, "mtp"): lab["mtp"],
+        **{key: position(c) for key, c in optional.items()},
+    }
+    notes = [f"{side} leg from markers: {', '.join(used)}"]
+    found_optional = [f"{s} {p} ← {_describe(c)}" for (s, p), c in optional.items()]
+    if found_optional:
+        notes.append(f"to tell the plates apart: {', '.join(found_optional)}")
+
+    vertical = vertical_axis(lab["shoulder"] - lab["ankle"], source=source)
+    i_up = "xyz".index(vertical[1])
+    if progression is None:
+        feet = [foot_lab[key] for key in foot_lab if key[1] in ("ankle", "mtp")]
+        pointing = []
+        for s in (side, other):
+            back_point = foot_lab.get((s, "heel"), foot_lab.get((s, "ankle")))
+            front_point = foot_lab.get((s, "toe"), foot_lab.get((s, "mtp")))
+            if back_point is not None and front_point is not None:
+                pointing.append(front_point - back_point)
+        progression, how = progression_axis(
+            time, lab["hip"], feet, pointing, vertical, source=source
+        )
+        notes.append(how)
+    else:
+        notes.append(f"progression axis {progression} given")
+    rotation = sagittal_rotation(progression, vertical)
+    notes.append(describe_rotation(progression, vertical))
+    sagittal = {point: to_sagittal(values, rotation) for point, values in lab.items()}
+    foot_sagittal = {key: to_sagittal(values, rotation) for key, values in foot_lab.items()}
+
+    columns: dict[str, np.ndarray] = {"time": time}
+    if plates:
+        loads, plate_text, ground = _plates(
+            plates,
+            time,
+            i_up,
+            rotation,
+            foot_sagittal,
+            side,
+            other,
+            contact_threshold,
+            source,
+            offset,
+        )
+        notes.extend(plate_notes)
+        notes.extend(plate_text)
+        load = loads[side]
+    else:
+        ground = 0.0
+        notes.extend(plate_notes)
+        notes.append("no force plates: no ground reaction force; y = 0 is the lab's floor")
+        load = None
+    for point in POINTS:
+        columns[f"{point}_x"] = sagittal[point][:, 0]
+        columns[f"{point}_y"] = sagittal[point][:, 1] - ground
+    if load is not None:
+        columns["grf_x"] = load.force[:, 0]
+        columns["grf_y"] = load.force[:, 1]
+        columns["cop_x"] = load.cop[:, 0]
+        columns["cop_y"] = load.cop[:, 1] - ground
+        columns["contact"] = load.contact.astype(float)
+    trial = trial_from_frame(pd.DataFrame(columns), source=source)
+    return replace(trial, notes=(*markers.notes, *notes, *gap_notes, *trial.notes))
+
+
+def _trim(markers: LabMarkers, start: float | None, end: float | None) -> LabMarkers:
+    """Keep the frames with start <= time <= end."""
+    if start is None and end is None:
+        return markers
+    time = markers.time
+    for name, value in (("start", start), ("end", end)):
+        if value is not None and (
+            isinstance(value, bool)
+            or not isinstance(value, int | float | np.floating | np.integer)
+            or not np.isfinite(value)
+        ):
+            raise InputError(f"{name} must be a time in s, got {value!r}", file=markers.source)
+    low = -np.inf if start is None else float(start)
+    high = np.inf if end is None else float(end)
+    if not low < high:
+        raise InputError(f"start ({start} s) must be before end ({end} s)", file=markers.source)
+    # Half a microsecond of slack: times printed with 6 decimals still select their frame.
+    keep = np.flatnonzero((time >= low - 5e-7) & (time <= high + 5e-7))
+    if keep.size == 0:
+        wanted = (
+            f"from {low:g} s"
+            if end is None
+            else f"up to {high:g} s"
+            if start is None
+            else f"between {low:g} s and {high:g} s"
+        )
+        raise InputError(
+            f"no frame {wanted}; the trial spans {time[0]:.6g}–{time[-1]:.6g} s",
+            file=markers.source,
+        )
+    first, last = int(keep[0]), int(keep[-1]) + 1
+    return replace(
+        markers,
+        time=time[first:last],
+        positions=markers.positions[first:last],
+        frame_offset=markers.frame_offset + first,
+        notes=(
+            *markers.notes,
+            f"trimmed to frames {markers.frame_offset + first}–{markers.frame_offset + last - 1} "
+            f"({time[first]:.6g}–{time[last - 1]:.6g} s)",
+        ),
+    )
+
+
+def _plates(
+    plates: Sequence[Plate],
+    time: np.ndarray,
+    i_up: int,
+    rotation: np.ndarray,
+    feet: dict[tuple[str, str], np.ndarray],
+    side: str,
+    other: str,
+    contact_threshold: float,
+    source: str,
+    offset: int,
+) -> tuple[dict, list[str], float]:
+    """Plates at the frame rate, on the body, in the sagittal frame, assigned to the feet."""
+    notes = []
+    framed = []
+    flipped = []
+    for plate in plates:
+        force = np.asarray(plate.force, dtype=np.float64)
+        magnitude = np.linalg.norm(force, axis=1)
+        loaded = magnitude > contact_threshold
+        if loaded.any():
+            mean_abs = np.abs(force[loaded]).mean(axis=0)
+            i_main = int(np.argmax(mean_abs))
+            if i_main != i_up:
+                raise InputError(
+                    f"{plate.name}: its force is mostly along lab {'xyz'[i_main]}, but the "
+                    f"markers' vertical is lab {'xyz'[i_up]}: plate and marker frames disagree",
+                    file=source,
+                )
+            if force[loaded, i_up].sum() < 0:
+                plate = replace(plate, force=-force)
+                flipped.append(plate.name)
+        try:
+            averaged = average_to_frames(plate, time, vertical=i_up)
+        except InputError as err:
+            raise InputError(err.message, file=source) from err
+        framed.append(rotate_plate(averaged, rotation))
+    if flipped:
+        notes.append(
+            f"{', '.join(flipped)}: the file gives the force on the plate (downwards); its "
+            "negative, the force on the foot, is used"
+        )
+
+    heights = []
+    for plate in framed:
+        loaded = (plate.force[:, 1] > contact_threshold) & np.isfinite(plate.cop).all(axis=1)
+        if plate.corners is not None:
+            heights.append(float(np.mean(plate.corners[:, 1])))
+        elif loaded.any():
+            heights.append(float(np.median(plate.cop[loaded, 1])))
+    ground = float(np.median(heights)) if heights else 0.0
+    if heights and abs(ground) > 5e-4:
+        notes.append(
+            f"ground at y = 0: the plate surface is at {ground:+.4f} m in the lab, "
+            f"{-ground:+.4f} m added to every y"
+        )
+
+    for plate in framed:
+        if plate.corners is None:
+            continue
+        loaded = (plate.force[:, 1] > contact_threshold) & np.isfinite(plate.cop).all(axis=1)
+        if not loaded.any():
+            continue
+        outside = outline_distance(plate.cop[loaded], plate.corners) < -_COP_OUTSIDE
+        if outside.mean() > 0.5:
+            raise InputError(
+                f"{plate.name}: the centre of pressure lies outside the plate in "
+                f"{100 * outside.mean():.0f} % of its loaded frames (calibration, ORIGIN, "
+                "CORNERS or moment units wrong?)",
+                file=source,
+            )
+
+    stacks = {}
+    for s in (side, other):
+        points = []
+        ankle, mtp = feet.get((s, "ankle")), feet.get((s, "mtp"))
+        heel, toe = feet.get((s, "heel")), feet.get((s, "toe"))
+        if ankle is not None and mtp is not None:
+            step = mtp - ankle
+            points += [ankle, mtp]
+            points.append(heel if heel is not None else ankle - _HEEL_BEHIND_ANKLE * step)
+            points.append(toe if toe is not None else mtp + _TOE_AHEAD_OF_MTP * step)
+        else:
+            points += [p for p in (ankle, mtp, heel, toe) if p is not None]
+        if points:
+            stacks[s] = np.stack(points, axis=1)
+    if other not in stacks:
+        notes.append(
+            f"no {other} foot markers: a plate under both feet cannot be told from one under "
+            f"the {side} foot"
+        )
+    loads, assignment = assign_plates(
+        framed, stacks, contact_threshold=contact_threshold, frame_offset=offset
+    )
+    notes.extend(assignment)
+    return loads, notes, ground

@@ -1,0 +1,477 @@
+"""Read OpenSim files: markers (.trc), and motions and storages (.mot, .sto, e.g. plate forces).
+
+* :func:`read_trc` reads a TRC marker file (``PathFileType 4``, tab-separated) into
+  :class:`~inducedgait.io.markers.LabMarkers` in metres. Its header names ``DataRate``,
+  ``NumFrames``, ``NumMarkers`` and ``Units`` (mm, cm or m); each data row is ``Frame#, Time``
+  and x, y, z per marker, an empty field for a missing sample. Frame times are rebuilt as
+  ``t0 + i / DataRate`` when the ``Time`` column agrees with that to a quarter frame (TRC files
+  often round times to 1 ms).
+* :func:`read_mot` / :func:`read_sto` read an OpenSim storage: header lines (a name, then
+  ``key=value`` lines such as ``version``, ``nRows``, ``nColumns``, ``inDegrees``) up to
+  ``endheader``, a row of column labels, then numbers. The result is a
+  :class:`pandas.DataFrame` with the parsed header in ``frame.attrs["header"]``.
+* :func:`plates_from_mot` finds the force plates of a ground-reaction .mot: each set of
+  ``<prefix>ground_force_vx, _vy, _vz, _px, _py, _pz`` columns (prefix ``""``, ``1_``, ``r_``,
+  ``l_``, …) is one plate, in N and m, in the lab (OpenSim ground) frame. Free torques
+  (``ground_torque_*``) are not used (the trial table has no column for them).
+* :func:`read_trc_trial` combines a TRC with such a .mot into a trial, through
+  :func:`~inducedgait.io.markers.lab_trial`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from ..errors import InputError
+from .markers import LabMarkers, lab_trial
+from .plates import Plate
+from .trial import Trial
+
+__all__ = ["TRC_UNITS", "plates_from_mot", "read_mot", "read_sto", "read_trc", "read_trc_trial"]
+
+#: TRC ``Units`` -> metres per unit.
+TRC_UNITS = {"mm": 1e-3, "cm": 1e-2, "m": 1.0}
+
+#: A plate's column sets in a .mot: ``<head>vx`` … ``<head>pz``.
+_PLATE_COLUMN = re.compile(r"^(?P<head>.*ground_force_(?:[^_]+_)?)v(?P<axis>[xyz])$")
+
+#: TRC header keys every file needs.
+_TRC_KEYS = ("DataRate", "NumFrames", "NumMarkers", "Units")
+
+
+def _text(path: str | os.PathLike[str], what: str) -> str:
+    """A text file's contents; OS and decoding failures as InputError."""
+    name = str(path)
+    try:
+        return Path(path).read_text(encoding="utf-8-sig")
+    except FileNotFoundError as err:
+        raise InputError("no such file", file=name) from err
+    except IsADirectoryError as err:
+        raise InputError(f"is a folder, not a {what} file", file=name) from err
+    except UnicodeDecodeError as err:
+        try:
+            return Path(path).read_text(encoding="latin-1")
+        except OSError:
+            raise InputError(f"not a {what} text file", file=name) from err
+    except OSError as err:
+        raise InputError(f"cannot read: {err.strerror or err}", file=name) from err
+
+
+def read_trc(path: str | os.PathLike[str]) -> LabMarkers:
+    """Read the markers of an OpenSim TRC file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The TRC file (``PathFileType 4``; units mm, cm or m).
+
+    Returns
+    -------
+    LabMarkers
+        Times (units: s), labels as in the file, positions of shape
+        (n_frames, n_markers, 3) in the file's axes (units: m), missing samples NaN; ``notes``
+        say the units converted and whether the times were rebuilt from ``DataRate``.
+
+    Raises
+    ------
+    InputError
+        If the file is missing or unreadable, its header lacks a key or has a bad value, the
+        units are not mm, cm or m, the labels do not match ``NumMarkers``, a row has the wrong
+        number of fields or a non-number, the rows do not match ``NumFrames``, or the times
+        are not at ``DataRate``; one line naming the file and the line.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> text = ("PathFileType\\t4\\t(X/Y/Z)\\twalk.trc\\n"
+    ...         "DataRate\\tCameraRate\\tNumFrames\\tNumMarkers\\tUnits\\n"
+    ...         "100\\t100\\t2\\t1\\tmm\\n"
+    ...         "Frame#\\tTime\\tRANK\\n\\t\\tX1\\tY1\\tZ1\\n\\n"
+    ...         "1\\t0.00\\t100\\t80\\t50\\n2\\t0.01\\t101\\t80\\t50\\n")
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = Path(folder) / "walk.trc"
+    ...     _ = path.write_text(text)
+    ...     markers = read_trc(path)
+    >>> markers.labels, markers.positions[1, 0]
+    (('RANK',), array([0.101, 0.08 , 0.05 ]))
+    """
+    name = str(path)
+    lines = _text(path, "TRC").splitlines()
+    if not lines or not lines[0].startswith("PathFileType"):
+        raise InputError("not a TRC file: line 1 must start with PathFileType", file=name)
+    if len(lines) < 5:
+        raise InputError(f"not a TRC file: {len(lines)} lines, the header needs 5", file=name)
+    keys = [key.strip() for key in lines[1].split("\t")]
+    values = [value.strip() for value in lines[2].split("\t")]
+    while keys and not keys[-1]:
+        keys.pop()
+    header = dict(zip(keys, values, strict=False))
+    lacking = [key for key in _TRC_KEYS if not header.get(key)]
+    if lacking:
+        raise InputError(
+            f"TRC header (lines 2–3) lacks {', '.join(lacking)}; it has {', '.join(keys)}",
+            file=name,
+        )
+    rate = _header_number(header, "DataRate", name, float)
+    n_frames = int(_header_number(header, "NumFrames", name, int))
+    n_markers = int(_header_number(header, "NumMarkers", name, int))
+    unit = header["Units"]
+    if unit.lower() not in TRC_UNITS:
+        raise InputError(f"TRC Units is {unit!r}; known: {', '.join(TRC_UNITS)}", file=name)
+    fields = lines[3].split("\t")
+    if len(fields) < 2 or fields[0].strip() != "Frame#" or fields[1].strip() != "Time":
+        raise InputError("not a TRC file: line 4 must start with Frame#, Time", file=name)
+    labels = tuple(label.strip() for label in fields[2:] if label.strip())
+    if len(labels) != n_markers:
+        raise InputError(
+            f"TRC line 4 names {len(labels)} markers, NumMarkers says {n_markers}", file=name
+        )
+    n_columns = 2 + 3 * n_markers
+    rows = []
+    for i_line, line in enumerate(lines[5:], start=6):
+        if not line.strip():
+            continue
+        cells = line.split("\t")
+        if len(cells) > n_columns and any(cell.strip() for cell in cells[n_columns:]):
+            raise InputError(
+                f"TRC line {i_line} has {len(cells)} fields, {n_markers} markers need {n_columns}",
+                file=name,
+            )
+        cells = cells[:n_columns] + [""] * (n_columns - len(cells))
+        try:
+            rows.append([float(cell) if cell.strip() else math.nan for cell in cells])
+        except ValueError as err:
+            raise InputError(f"TRC line {i_line}: not a number ({err})", file=name) from err
+    if len(rows) != n_frames:
+        raise InputError(f"TRC has {len(rows)} data rows, NumFrames says {n_frames}", file=name)
+    if n_frames < 2:
+        raise InputError(f"TRC has {n_frames} frame(s); a trial needs more", file=name)
+    data = np.array(rows)
+    time, time_note = _trc_time(data[:, 1], rate, name)
+    positions = data[:, 2:].reshape(n_frames, n_markers, 3) * TRC_UNITS[unit.lower()]
+    notes = [
+        f"markers in {unit} (TRC Units): converted to m"
+        if unit.lower() != "m"
+        else "markers in m (TRC Units)"
+    ]
+    if time_note:
+        notes.append(time_note)
+    return LabMarkers(
+        time=time,
+        labels=labels,
+        positions=np.ascontiguousarray(positions),
+        source=name,
+        notes=tuple(notes),
+    )
+
+
+def _header_number(header: dict[str, str], key: str, name: str, kind: type) -> float:
+    """A positive number from the TRC header."""
+    try:
+        value = kind(float(header[key])) if kind is int else kind(header[key])
+    except ValueError as err:
+        raise InputError(f"TRC {key} is {header[key]!r}, not a number", file=name) from err
+    if not value > 0:
+        raise InputError(f"TRC {key} is {header[key]!r}; it must be > 0", file=name)
+    return value
+
+
+def _trc_time(column: np.ndarray, rate: float, name: str) -> tuple[np.ndarray, str]:
+    """Frame times at DataRate, and a note if the file's times were rounded."""
+    if not np.isfinite(column).all():
+        i_frame = int(np.argmax(~np.isfinite(column)))
+        raise InputError("TRC Time is empty", file=name, frame=i_frame)
+    rebuilt = column[0] + np.arange(len(column)) / rate
+    off = np.abs(column - rebuilt)
+    if off.max() > 0.25 / rate:
+        i_frame = int(np.argmax(off))
+        raise InputError(
+            f"TRC Time {column[i_frame]:.6g} s is not at DataRate {rate:g} Hz (expected "
+            f"{rebuilt[i_frame]:.6g} s): a dropped frame?",
+            file=name,
+            frame=i_frame,
+        )
+    if off.max() > 1e-9:
+        return rebuilt, (
+            f"frame times rebuilt as t0 + i / DataRate ({rate:g} Hz); the file's Time column is "
+            f"rounded (by up to {1000 * off.max():.2g} ms)"
+        )
+    return rebuilt, ""
+
+
+def read_mot(path: str | os.PathLike[str]) -> pd.DataFrame:
+    """Read an OpenSim motion or storage file (.mot, .sto).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file: header lines up to ``endheader``, a row of column labels (tab-separated),
+        then rows of numbers.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One column per label, float64; ``attrs["header"]`` holds the header: ``name`` (the
+        first line, if it is not ``key=value``), ``nRows`` and ``nColumns`` (int),
+        ``inDegrees`` (bool) and any other ``key=value`` as text. Units: as in the file
+        (OpenSim: s, m, N, N m, degrees or radians as ``inDegrees`` says).
+
+    Raises
+    ------
+    InputError
+        If the file is missing or unreadable, has no ``endheader`` or no labels, ``nRows`` or
+        ``nColumns`` disagree with the data, ``inDegrees`` is not yes/no, a label repeats, or a
+        row has the wrong number of fields or a non-number; one line naming the file.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> text = ("forces\\nnRows=2\\nnColumns=2\\ninDegrees=no\\nendheader\\n"
+    ...         "time\\tfy\\n0\\t1\\n0.1\\t2\\n")
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = Path(folder) / "grf.mot"
+    ...     _ = path.write_text(text)
+    ...     frame = read_mot(path)
+    >>> frame["fy"].tolist(), frame.attrs["header"]["inDegrees"]
+    ([1.0, 2.0], False)
+    """
+    name = str(path)
+    lines = _text(path, "motion").splitlines()
+    try:
+        end = next(i for i, line in enumerate(lines) if line.strip().lower() == "endheader")
+    except StopIteration:
+        raise InputError("not an OpenSim storage: no endheader line", file=name) from None
+    header: dict[str, Any] = {}
+    for i_line, line in enumerate(lines[:end]):
+        text = line.strip()
+        if "=" in text:
+            key, value = (part.strip() for part in text.split("=", 1))
+            header[key] = value
+        elif i_line == 0 and text:
+            header["name"] = text
+    for key in ("nRows", "nColumns"):
+        if key in header:
+            try:
+                header[key] = int(header[key])
+            except ValueError as err:
+                raise InputError(f"{key}={header[key]} is not a whole number", file=name) from err
+    if "inDegrees" in header:
+        flag = str(header["inDegrees"]).lower()
+        if flag not in ("yes", "no"):
+            raise InputError(f"inDegrees={header['inDegrees']}; expected yes or no", file=name)
+        header["inDegrees"] = flag == "yes"
+    body = [(i, line) for i, line in enumerate(lines[end + 1 :], start=end + 2) if line.strip()]
+    if not body:
+        raise InputError("no column labels after endheader", file=name)
+    label_line, label_text = body[0]
+    labels = [
+        label.strip()
+        for label in (label_text.split("\t") if "\t" in label_text else label_text.split())
+    ]
+    while labels and not labels[-1]:
+        labels.pop()
+    repeated = sorted({label for label in labels if labels.count(label) > 1})
+    if repeated:
+        raise InputError(f"column label(s) repeated: {', '.join(repeated)}", file=name)
+    if "nColumns" in header and header["nColumns"] != len(labels):
+        raise InputError(
+            f"nColumns={header['nColumns']} but line {label_line} has {len(labels)} labels",
+            file=name,
+        )
+    rows = []
+    for i_line, line in body[1:]:
+        cells = line.split()
+        if len(cells) != len(labels):
+            raise InputError(
+                f"line {i_line} has {len(cells)} fields, the labels {len(labels)}", file=name
+            )
+        try:
+            rows.append([float(cell) for cell in cells])
+        except ValueError as err:
+            raise InputError(f"line {i_line}: not a number ({err})", file=name) from err
+    if "nRows" in header and header["nRows"] != len(rows):
+        raise InputError(f"nRows={header['nRows']} but the file has {len(rows)} rows", file=name)
+    frame = pd.DataFrame(np.array(rows).reshape(len(rows), len(labels)), columns=labels)
+    frame.attrs["header"] = header
+    return frame
+
+
+def read_sto(path: str | os.PathLike[str]) -> pd.DataFrame:
+    """Read an OpenSim storage file (.sto); the same format as :func:`read_mot`.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+
+    Returns
+    -------
+    pandas.DataFrame
+        As :func:`read_mot`. Units: as in the file.
+
+    Raises
+    ------
+    InputError
+        As :func:`read_mot`.
+
+    Examples
+    --------
+    >>> read_sto("no/such/walk_ID.sto")
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.InputError: no/such/walk_ID.sto: no such file
+    """
+    return read_mot(path)
+
+
+def plates_from_mot(frame: pd.DataFrame, *, source: str = "<mot>") -> tuple[Plate, ...]:
+    """The force plates of a ground-reaction table (OpenSim ``ground_force_*`` columns).
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        From :func:`read_mot`: a ``time`` column and, per plate, ``<prefix>ground_force_vx,
+        _vy, _vz`` (units: N) and ``_px, _py, _pz`` (units: m), in the lab frame.
+    source : str, default ``"<mot>"``
+        The file, for messages.
+
+    Returns
+    -------
+    tuple of Plate
+        One per prefix, in column order, named by it (``ground_force``, ``1_ground_force``);
+        force as in the file, CoP NaN where not finite; no corners. Units: s, N, m.
+
+    Raises
+    ------
+    InputError
+        If there is no ``time`` column, no complete plate, or a plate lacks a column.
+
+    Examples
+    --------
+    >>> table = pd.DataFrame({"time": [0.0, 0.01], "ground_force_vx": 1.0,
+    ...     "ground_force_vy": 700.0, "ground_force_vz": 0.0, "ground_force_px": 0.3,
+    ...     "ground_force_py": 0.0, "ground_force_pz": 0.1})
+    >>> [plate.name for plate in plates_from_mot(table)]
+    ['ground_force']
+    """
+    if "time" not in frame.columns:
+        raise InputError(
+            f"no time column; columns: {', '.join(map(str, frame.columns[:20]))}", file=source
+        )
+    heads = []
+    for column in frame.columns:
+        match = _PLATE_COLUMN.match(str(column))
+        if match and match["head"] not in heads:
+            heads.append(match["head"])
+    if not heads:
+        raise InputError(
+            "no force plate: no <prefix>ground_force_vx, _vy, _vz, _px, _py, _pz columns",
+            file=source,
+        )
+    time = frame["time"].to_numpy(dtype=np.float64)
+    plates = []
+    for head in heads:
+        names = [f"{head}{kind}{axis}" for kind in "vp" for axis in "xyz"]
+        lacking = [column for column in names if column not in frame.columns]
+        if lacking:
+            raise InputError(f"plate {head.rstrip('_')} lacks {', '.join(lacking)}", file=source)
+        values = frame[names].to_numpy(dtype=np.float64)
+        cop = values[:, 3:].copy()
+        cop[~np.isfinite(cop).all(axis=1)] = np.nan
+        force = values[:, :3]
+        if not np.isfinite(force).all():
+            i_row = int(np.argmax(~np.isfinite(force).all(axis=1)))
+            raise InputError(
+                f"plate {head.rstrip('_')}: force not finite", file=source, frame=i_row
+            )
+        plates.append(Plate(name=head.rstrip("_"), time=time, force=force, cop=cop))
+    return tuple(plates)
+
+
+def read_trc_trial(
+    trc_path: str | os.PathLike[str],
+    *,
+    forces: str | os.PathLike[str] | None = None,
+    side: str = "right",
+    marker_map: str | os.PathLike[str] | Mapping[str, Any] | None = None,
+    max_gap: int = 10,
+    contact_threshold: float = 20.0,
+    progression: str | None = None,
+    start: float | None = None,
+    end: float | None = None,
+) -> Trial:
+    """Read one leg of a walking trial from a TRC file and, optionally, a GRF .mot.
+
+    Parameters
+    ----------
+    trc_path : str or path-like
+        The markers (:func:`read_trc`).
+    forces : str or path-like, optional
+        A .mot (or .sto) with OpenSim ``ground_force_*`` columns (:func:`plates_from_mot`), in
+        the TRC's lab frame.
+    side : {"right", "left"}, default "right"
+        The leg to read.
+    marker_map : str, path-like, mapping or None
+        Labels of the points (:func:`~inducedgait.io.markers.resolve_marker_map`).
+    max_gap : int, default 10
+        Longest marker gap filled by cubic spline, in frames.
+    contact_threshold : float, default 20.0
+        A plate loads a foot where its vertical force exceeds this. Units: N.
+    progression : str, optional
+        The lab axis of progression; detected when None.
+    start, end : float, optional
+        Keep only the frames with ``start <= time <= end``. Units: s.
+
+    Returns
+    -------
+    Trial
+        ``source`` = ``str(trc_path)``; points in the sagittal frame (units: m) and, with
+        `forces`, that foot's ``grf`` (units: N), ``cop`` (units: m) and ``contact``.
+
+    Raises
+    ------
+    InputError
+        As :func:`read_trc`, :func:`read_mot`, :func:`plates_from_mot` and
+        :func:`~inducedgait.io.markers.lab_trial`.
+
+    Examples
+    --------
+    >>> read_trc_trial("no/such/walk.trc")
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.InputError: no/such/walk.trc: no such file
+    """
+    markers = read_trc(trc_path)
+    plates: tuple[Plate, ...] = ()
+    plate_notes: tuple[str, ...] = ()
+    if forces is not None:
+        table = read_mot(forces)
+        plates = plates_from_mot(table, source=str(forces))
+        torques = [column for column in table.columns if "torque" in str(column)]
+        rate = (len(table) - 1) / (table["time"].iloc[-1] - table["time"].iloc[0])
+        plate_notes = (
+            f"force plates from {Path(forces).name}: {', '.join(p.name for p in plates)} at "
+            f"{rate:.4g} Hz, averaged to the frame times over one frame interval (boxcar "
+            "anti-aliasing, −3 dB near 0.44 × the frame rate)"
+            + ("; free torques (…torque…) not used" if torques else ""),
+        )
+    return lab_trial(
+        markers,
+        plates,
+        side=side,
+        marker_map=marker_map,
+        max_gap=max_gap,
+        contact_threshold=contact_threshold,
+        progression=progression,
+        start=start,
+        end=end,
+        plate_notes=plate_notes,
+    )

@@ -1,0 +1,268 @@
+"""Tests of marker maps, the Harrington hip and the lab → trial assembly (``io.markers``).
+
+Expected values: Harrington's regression worked by hand for a level pelvis facing forward, and
+its invariance under rigid motions (it is defined in the pelvis's own frame); labels and
+messages written by hand; small synthetic labs built here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose, assert_array_equal
+from scipy.spatial.transform import Rotation
+
+from inducedgait.errors import InputError
+from inducedgait.io.markers import (
+    LabMarkers,
+    harrington_hip,
+    lab_trial,
+    read_marker_map,
+    resolve_marker_map,
+)
+from inducedgait.io.plates import Plate
+
+# --- Harrington --------------------------------------------------------------------------------
+
+WIDTH, DEPTH = 0.25, 0.18  # m, ASIS to ASIS, ASIS midpoint to sacrum
+
+
+def pelvis(n: int = 1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A level pelvis facing +x with z to the right, ASIS midpoint at (0, 1, 0)."""
+    middle = np.tile([0.0, 1.0, 0.0], (n, 1))
+    return (
+        middle + [0.0, 0.0, WIDTH / 2],
+        middle - [0.0, 0.0, WIDTH / 2],
+        middle - [DEPTH, 0.0, 0.0],
+    )
+
+
+def test_harrington_by_hand():
+    rasi, lasi, sacrum = pelvis()
+    forward = -(0.24 * DEPTH + 0.0099)
+    up = 1.0 - (0.30 * WIDTH + 0.0109)
+    lateral = 0.33 * WIDTH + 0.0073
+    assert_allclose(harrington_hip(rasi, lasi, sacrum, side="right"), [[forward, up, lateral]])
+    assert_allclose(harrington_hip(rasi, lasi, sacrum, side="left"), [[forward, up, -lateral]])
+
+
+def test_the_sacrum_height_does_not_change_the_depth():
+    # PD is measured along the pelvis's forward axis: a sacrum 3 cm higher tilts the frame but
+    # keeps the depth the distance in the plane of the markers.
+    rasi, lasi, sacrum = pelvis()
+    tilted = harrington_hip(rasi, lasi, sacrum + [0.0, 0.03, 0.0], side="right")
+    depth = np.hypot(DEPTH, 0.03)
+    assert np.linalg.norm(tilted - [[0.0, 1.0, 0.0]]) == pytest.approx(
+        np.linalg.norm([0.24 * depth + 0.0099, 0.30 * WIDTH + 0.0109, 0.33 * WIDTH + 0.0073])
+    )
+
+
+@given(
+    st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda q: np.linalg.norm(q) > 0.1),
+    st.lists(st.floats(-5, 5), min_size=3, max_size=3),
+)
+def test_harrington_moves_with_the_pelvis(quaternion, shift):
+    rotation = Rotation.from_quat(quaternion).as_matrix()
+    rasi, lasi, sacrum = pelvis()
+    hip = harrington_hip(rasi, lasi, sacrum, side="right")
+    moved = [p @ rotation.T + shift for p in (rasi, lasi, sacrum)]
+    assert_allclose(harrington_hip(*moved, side="right"), hip @ rotation.T + shift, atol=1e-12)
+
+
+# --- marker maps ---------------------------------------------------------------------------------
+
+
+def test_user_entries_replace_built_in_ones():
+    points, pelvis_labels = resolve_marker_map(
+        {
+            "right": {
+                "mtp": "R_TOE",
+                "ankle": ["RLMAL", "RANK"],
+                "knee": {"mean": ["RKNE", "RKNM"]},
+            },
+            "pelvis": {"sacrum": "V.Sacral"},
+        },
+        "right",
+    )
+    assert points["mtp"] == ("R_TOE",)
+    assert points["ankle"] == ("RLMAL", "RANK")
+    assert points["knee"] == (("RKNE", "RKNM"),)
+    assert points["shoulder"][0] == "RSHO"  # built in
+    assert pelvis_labels["sacrum"] == ("V.Sacral",)
+
+
+def test_read_marker_map(tmp_path):
+    path = tmp_path / "map.toml"
+    path.write_text('[left]\nmtp = "L_TOE"\nknee = { mean = ["LKNE", "LKNM"] }\n')
+    assert read_marker_map(path) == {"left": {"mtp": "L_TOE", "knee": {"mean": ["LKNE", "LKNM"]}}}
+    points, _ = resolve_marker_map(path, "left")
+    assert points["knee"] == (("LKNE", "LKNM"),)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ('[middle]\nmtp = "X"\n', "key middle: unknown table; a marker map has [right], [left]"),
+        ('[right]\ntoes = "X"\n', "key right.toes: unknown point; known: mtp, ankle, knee, hip"),
+        ("[right]\nmtp = 3\n", "key right.mtp: must be a label, a list of labels or"),
+        ('[right]\nmtp = { median = ["A"] }\n', "key right.mtp: must be a label, a list of"),
+        ("[right\nmtp = 1\n", "not a TOML file: "),
+    ],
+)
+def test_bad_marker_maps_name_the_key(tmp_path, text, message):
+    path = tmp_path / "map.toml"
+    path.write_text(text)
+    with pytest.raises(InputError) as caught:
+        read_marker_map(path)
+    assert str(caught.value).startswith(f"{path}: {message}")
+    assert "\n" not in str(caught.value)
+
+
+def test_a_missing_marker_map_file(tmp_path):
+    with pytest.raises(InputError, match=r"map\.toml: no such marker-map file$"):
+        resolve_marker_map(tmp_path / "map.toml", "right")
+
+
+def test_a_bad_side():
+    with pytest.raises(InputError, match="side must be 'right' or 'left', got 'middle'"):
+        resolve_marker_map(None, "middle")
+
+
+# --- lab_trial -----------------------------------------------------------------------------------
+
+RATE = 100.0
+LEG = {
+    "RTOE": [0.0, -0.25, 0.03],
+    "RANK": [0.0, -0.1, 0.08],
+    "RKNE": [0.0, -0.12, 0.5],
+    "RHJC": [0.0, -0.1, 0.93],
+    "RSHO": [0.0, -0.12, 1.5],
+}
+
+
+def standing(labels: tuple[str, ...] = tuple(LEG), n: int = 8) -> LabMarkers:
+    """A right leg standing still in a z-up lab, facing −y (lab coordinates, m)."""
+    positions = np.tile(np.array(list(LEG.values())), (n, 1, 1))
+    return LabMarkers(np.arange(n) / RATE, labels, positions, "stand.c3d")
+
+
+def test_labels_match_ignoring_case_and_a_subject_prefix():
+    labels = tuple(f"Pat:{label.lower()}" for label in LEG)
+    trial = lab_trial(standing(labels))
+    assert_allclose(trial.points["knee"][0], [0.12, 0.5])
+    assert trial.notes[0] == (
+        "right leg from markers: mtp ← Pat:rtoe, ankle ← Pat:rank, knee ← Pat:rkne, hip ← "
+        "Pat:rhjc, shoulder ← Pat:rsho"
+    )
+
+
+def test_a_given_progression_is_used_and_noted():
+    trial = lab_trial(standing(), progression="+y")
+    assert_allclose(trial.points["mtp"][0], [-0.25, 0.03])  # now facing +y: the toe is behind
+    assert "progression axis +y given" in trial.notes
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"start": 0.05, "end": 0.02}, "stand.c3d: start (0.05 s) must be before end (0.02 s)"),
+        ({"start": 1.0}, "stand.c3d: no frame from 1 s; the trial spans 0–0.07 s"),
+        ({"start": "0.1"}, "stand.c3d: start must be a time in s, got '0.1'"),
+        ({"max_gap": 2.5}, "max_gap must be a whole number of frames >= 0, got 2.5"),
+        ({"contact_threshold": -1.0}, "contact threshold must be >= 0 N, got -1.0"),
+        ({"progression": "z"}, "axis must be one of +x, -x, +y, -y, +z, -z, got 'z'"),
+        ({"progression": "-z"}, "progression -z and vertical +z are the same axis"),
+    ],
+)
+def test_bad_options(options, message):
+    with pytest.raises(InputError) as caught:
+        lab_trial(standing(), **options)
+    assert str(caught.value) == message
+
+
+def test_trimming_keeps_the_files_frame_numbers_in_messages():
+    markers = standing(n=30)
+    positions = markers.positions.copy()
+    positions[12:26, 1] = np.nan  # RANK missing in frames 12–25
+    markers = LabMarkers(markers.time, markers.labels, positions, markers.source)
+    with pytest.raises(InputError) as caught:
+        lab_trial(markers, start=0.05)
+    assert str(caught.value).startswith(
+        "stand.c3d: frame 12: marker RANK has a gap of 14 frames (frames 12–25, 0.12–0.25 s)"
+    )
+
+
+def test_a_missing_hip_says_what_harrington_needs():
+    labels = tuple(label if label != "RHJC" else "RHIP" for label in LEG)
+    with pytest.raises(InputError) as caught:
+        lab_trial(standing(labels))
+    assert str(caught.value) == (
+        "stand.c3d: no marker for right hip (RHJC, R.HJC, or for Harrington et al. 2007 "
+        "RASI/RASIS/R.ASIS, LASI/LASIS/L.ASIS and SACR/SACRUM/V.Sacral/S1 or "
+        "RPSI/RPSIS/R.PSIS + LPSI/LPSIS/L.PSIS); the file's labels: RTOE, RANK, RKNE, RHIP, "
+        "RSHO; give a marker map to name them"
+    )
+
+
+def plate_under_the_foot(force_lab: list[float], corners: np.ndarray | None = None) -> Plate:
+    n = 80  # 10 samples per frame
+    time = np.arange(n) / (10 * RATE)
+    cop = np.tile([0.0, -0.18, 0.0], (n, 1))  # between ankle and toe, lab
+    return Plate("plate 1", time, np.tile(force_lab, (n, 1)), cop, corners)
+
+
+def test_a_plate_is_turned_into_the_sagittal_frame_and_noted():
+    trial = lab_trial(standing(), [plate_under_the_foot([0.0, 30.0, -700.0])])
+    # On the plate, 700 N down and 30 N along +y (backwards): on the foot 700 N up, 30 N forward.
+    assert_allclose(trial.grf, np.tile([30.0, 700.0], (8, 1)), atol=1e-9)
+    assert_allclose(trial.cop, np.tile([0.18, 0.0], (8, 1)), atol=1e-12)
+    assert_array_equal(trial.contact, True)
+    assert (
+        "plate 1: the file gives the force on the plate (downwards); its negative, the force on "
+        "the foot, is used"
+    ) in trial.notes
+    assert (
+        "no left foot markers: a plate under both feet cannot be told from one under the right foot"
+        in trial.notes
+    )
+
+
+def test_a_plate_pushing_sideways_means_the_frames_disagree():
+    with pytest.raises(InputError) as caught:
+        lab_trial(standing(), [plate_under_the_foot([700.0, 0.0, 20.0])])
+    assert str(caught.value) == (
+        "stand.c3d: plate 1: its force is mostly along lab x, but the markers' vertical is lab "
+        "z: plate and marker frames disagree"
+    )
+
+
+def test_a_cop_outside_its_plate_is_an_error():
+    corners = np.array([[1.0, 1.0, 0.0], [1.5, 1.0, 0.0], [1.5, 1.5, 0.0], [1.0, 1.5, 0.0]])
+    with pytest.raises(InputError) as caught:
+        lab_trial(standing(), [plate_under_the_foot([0.0, 0.0, -700.0], corners)])
+    assert str(caught.value) == (
+        "stand.c3d: plate 1: the centre of pressure lies outside the plate in 100 % of its "
+        "loaded frames (calibration, ORIGIN, CORNERS or moment units wrong?)"
+    )
+
+
+def test_the_plate_surface_becomes_the_ground():
+    corners = np.array([[0.3, 0.2, 0.01], [-0.3, 0.2, 0.01], [-0.3, -0.4, 0.01], [0.3, -0.4, 0.01]])
+    plate = plate_under_the_foot([0.0, 0.0, -700.0], corners)
+    plate = Plate(plate.name, plate.time, plate.force, plate.cop + [0.0, 0.0, 0.01], corners)
+    trial = lab_trial(standing(), [plate])
+    assert_allclose(trial.points["ankle"][0], [0.1, 0.07])
+    assert_allclose(trial.cop[0], [0.18, 0.0], atol=1e-12)
+    assert (
+        "ground at y = 0: the plate surface is at +0.0100 m in the lab, -0.0100 m added to every y"
+        in trial.notes
+    )
+
+
+def test_the_arguments_are_not_modified():
+    markers = standing()
+    before = markers.positions.copy()
+    lab_trial(markers)
+    assert_array_equal(markers.positions, before)
