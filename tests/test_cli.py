@@ -61,9 +61,28 @@ def test_analyze_writes_the_same_numbers_as_the_api(trial_file, tmp_path):
 
 def test_demo_writes_its_tables(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
-    written = sorted(p.name for p in (tmp_path / "demo").iterdir())
-    assert written == sorted([*OUTPUTS, "example_trial.csv"])
+    written = {p.name for p in (tmp_path / "demo").iterdir()}
+    assert {*OUTPUTS, "example_trial.csv", "report.html", "stick.png", "power.svg"} <= written
     assert "synthetic" in capsys.readouterr().out
+
+
+def test_report_and_analyze_report_write_the_page(trial_file, tmp_path):
+    arguments = ["--body-mass", "70", "--source", "ankle", "--out", str(tmp_path / "r")]
+    assert main(["report", str(trial_file), *arguments]) == 0
+    page = (tmp_path / "r" / "report.html").read_text()
+    assert "<svg" in page or "data:image/png;base64" in page
+    assert not (tmp_path / "r" / "power.csv").exists()
+    arguments = ["--body-mass", "70", "--report", "--out", str(tmp_path / "a")]
+    assert main(["analyze", str(trial_file), *arguments]) == 0
+    assert {"report.html", *ANALYZE_OUTPUTS} <= {p.name for p in (tmp_path / "a").iterdir()}
+
+
+def test_a_report_of_an_unknown_source_is_one_line(trial_file, tmp_path, capsys):
+    out = tmp_path / "out"
+    arguments = ["report", str(trial_file), "--body-mass", "70", "--source", "elbow"]
+    assert main([*arguments, "--out", str(out)]) == 2
+    assert "elbow" in one_error_line(capsys)
+    assert not (out / "report.html").exists()
 
 
 def test_analyze_writes_the_work_table(trial_file, tmp_path):

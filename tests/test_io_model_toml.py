@@ -214,8 +214,8 @@ def test_unknown_top_level_key(tmp_path: Path) -> None:
     error = _error(tmp_path, "gravty = 9.81\n" + GOOD)
     assert error.key == "gravty"
     assert str(error).endswith(
-        "key gravty: unknown key (did you mean gravity?); expected gravity, body_mass, [segments.*],"
-        " [muscles.*]"
+        "key gravty: unknown key (did you mean gravity?); expected gravity, body_mass, "
+        "[segments.*], [muscles.*]"
     )
 
 

@@ -155,6 +155,9 @@ def _parser() -> argparse.ArgumentParser:
     _add_trial_options(analyze_parser, out=".")
     _add_leg_options(analyze_parser)
     analyze_parser.add_argument(
+        "--report", action="store_true", help="also write report.html and its figures"
+    )
+    analyze_parser.add_argument(
         "--normalise",
         action="store_true",
         help="write the tables on 0-100 %% of each gait cycle (columns cycle, cycle_percent)",
@@ -173,11 +176,21 @@ def _parser() -> argparse.ArgumentParser:
     )
     _add_trial_options(validate_parser, out=".")
     _add_leg_options(validate_parser)
+    report_parser = commands.add_parser(
+        "report",
+        help="an HTML report: stick figures with arrows, powers, GRFs, the model check",
+        description="Write report.html (self-contained) and every figure as PNG and SVG.",
+    )
+    _add_trial_options(report_parser, out=".")
+    _add_leg_options(report_parser)
+    report_parser.add_argument(
+        "--source", metavar="NAME", help="draw the stick figures of this source only"
+    )
     demo_parser = commands.add_parser(
         "demo",
         help="analyse the built-in synthetic example trial",
-        description="Write the synthetic one-leg squat that the package generates "
-        "(example_trial.csv), analyse it and write the result tables beside it.",
+        description="Write the synthetic example trial that the package generates "
+        "(example_trial.csv), analyse it, and write the result tables and report.html beside it.",
     )
     demo_parser.add_argument(
         "--out", metavar="DIR", default="inducedgait-demo", help="output folder"
@@ -195,19 +208,26 @@ def _options(arguments: argparse.Namespace) -> dict:
     }
 
 
-def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str]]:
-    """The tables to write, the notes and the lines to print, for one command."""
+def _checked(result) -> pd.DataFrame | None:
+    """The validation table for a report, where the trial has force data."""
+    return validation_table(result) if bool(result["contact"].any()) else None
+
+
+def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str], tuple | None]:
+    """The tables to write, the notes and lines to print, and what to report, for a command."""
     if arguments.command == "demo":
         trial = example_trial()
         result = analyze(trial, body_mass=EXAMPLE_BODY_MASS)
+        result.attrs["trial"] = "example_trial.csv (synthetic, see README)"
         summary = [
             f"analysed the synthetic example (a one-leg squat, see README): {_sources(result)}"
         ]
-        return {"example_trial.csv": trial, **tables(result)}, result.attrs["notes"], summary
+        written = {"example_trial.csv": trial, **tables(result)}
+        return written, result.attrs["notes"], summary, (result, _checked(result), None)
     if arguments.command == "inverse":
         result = inverse(arguments.trial, arguments.model, **_options(arguments))
         lines = [f"inverse dynamics of {result.sizes['time']} frames of {result.attrs['trial']}"]
-        return {"joint_moments.csv": inverse_table(result)}, result.attrs["notes"], lines
+        return {"joint_moments.csv": inverse_table(result)}, result.attrs["notes"], lines, None
     legs = {
         "contralateral": arguments.contralateral,
         "belt_speed": arguments.belt_speed,
@@ -220,12 +240,15 @@ def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str]]:
     lines = [
         f"analysed {result.sizes['time']} frames of {result.attrs['trial']}: {_sources(result)}"
     ]
+    if arguments.command == "report":
+        return {}, result.attrs["notes"], lines, (result, _checked(result), arguments.source)
     if arguments.command == "analyze":
         work = {} if arguments.per_unit else {"work.csv": work_table(result)}
+        report = (result, _checked(result), None) if arguments.report else None
         if arguments.normalise:
             result = normalise_cycles(result)
             lines.append(f"normalised to {result.sizes['cycle']} gait cycle(s)")
-        return {**tables(result), **work}, result.attrs["notes"], lines
+        return {**tables(result), **work}, result.attrs["notes"], lines, report
     # The paper's checks for every contact model side by side (the chosen one frame by frame).
     summaries = []
     for contact in VALIDATED_CONTACT_MODELS:
@@ -240,7 +263,7 @@ def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str]]:
     lines.append(shown.to_string(index=False, float_format=lambda value: f"{value:.1f}"))
     lines.append("GRF: N, model - measured; power: W, segments - muscles")
     written = {"validation.csv": validation_table(result), "validation_summary.csv": summary}
-    return written, result.attrs["notes"], lines
+    return written, result.attrs["notes"], lines, None
 
 
 def _sources(result) -> str:
@@ -268,8 +291,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     arguments = _parser().parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
     try:
-        written, notes, lines = _run(arguments)
-        paths = write_tables_atomic(written, arguments.out)
+        written, notes, lines, report = _run(arguments)
+        paths = []
+        if report is not None:
+            # Imported here: plotting loads matplotlib, which no other command needs.
+            from .report import write_report
+
+            result, validation, source = report
+            paths.append(write_report(result, arguments.out, validation=validation, source=source))
+        paths += write_tables_atomic(written, arguments.out) if written else []
     except InducedGaitError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

@@ -56,7 +56,7 @@ class Muscle:
         Source name, e.g. ``"soleus"``.
     moment_arms : mapping of str to tuple of float
         Joint name -> polynomial coefficients ``(c0, c1, …)`` of ``r = c0 + c1 θ + …`` in the
-        joint angle θ (rad); one coefficient for a constant arm. Units: m, m/rad, …
+        joint angle θ (rad); one coefficient for a constant arm. Units: m, m/rad, and so on.
     force : str, optional
         The trial column holding the muscle force. Units: N.
     share : tuple of (str, float), optional

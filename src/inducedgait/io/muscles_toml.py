@@ -60,7 +60,7 @@ def read_muscles(path: str | os.PathLike[str]) -> tuple[Muscle, ...]:
 
 
 def muscles_from_mapping(data: Mapping[str, Any], *, source: str) -> tuple[Muscle, ...]:
-    """Muscles from the ``muscles`` table of parsed TOML.
+    """Build the muscles of the ``muscles`` table of parsed TOML.
 
     Parameters
     ----------

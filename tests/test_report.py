@@ -1,0 +1,415 @@
+"""The HTML report: self-contained, every figure inside, the animation's data, atomic, a browser."""
+
+import base64
+import fcntl
+import html
+import io
+import json
+import os
+import re
+import select
+import shutil
+import subprocess
+import sys
+import time
+import xml.etree.ElementTree as ElementTree
+from pathlib import Path
+
+import matplotlib.image
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+import inducedgait
+import inducedgait.report as report_module
+from inducedgait import InputError
+from inducedgait.plots import arrow_scale, source_colors
+from inducedgait.report import animation_data, write_report
+
+SOURCES = ["gravity", "knee", "total"]
+FIGURES = ["grf_check", "stick", "power", "grf"]
+
+
+@pytest.fixture(scope="module")
+def result():
+    full = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0)
+    # Three sources keep the rendering short; the notes and name test the escaping.
+    return full.sel(source=SOURCES).assign_attrs(
+        trial="walk <1> & run.csv", notes=["converted mm -> m", "filled 3 frames <gap>"]
+    )
+
+
+def validation_table(result):
+    model = result.reaction_force.sel(joint="ground", source="total")
+    return pd.DataFrame(
+        {
+            "time": result.time.values,
+            "grf_x_measured": result.grf_measured.sel(component="x").values,
+            "grf_y_measured": result.grf_measured.sel(component="y").values,
+            "grf_x_model": model.sel(component="x").values,
+            "grf_y_model": model.sel(component="y").values,
+            "p_muscle": result.joint_power.sum("joint").values,
+            "p_segments": result.joint_power.sum("joint").values + 1.0,
+        }
+    )
+
+
+@pytest.fixture(scope="module")
+def report(result, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("report") / "new" / "folder"
+    path = write_report(result, folder, validation=validation_table(result))
+    return path, path.read_text(encoding="utf-8")
+
+
+def embedded_data(page):
+    match = re.search(
+        r'<script type="application/json" id="inducedgait-data">(.*?)</script>', page, re.S
+    )
+    return json.loads(match.group(1))
+
+
+def test_report_is_one_self_contained_file(report):
+    path, page = report
+    assert path.name == "report.html" and page.startswith("<!DOCTYPE html>")
+    references = re.findall(r"""\b(?:src|href)\s*=\s*["']?([^"'\s>]+)""", page)
+    assert references, "the report refers to nothing: the figures are missing"
+    for reference in references:
+        assert not re.match(r"(?i)(https?:|//|ftp:|file:)", reference), reference
+        # data: URIs inside the page, or a figure file beside it
+        assert reference.startswith("data:image/png;base64,") or (path.parent / reference).is_file()
+    assert "<link" not in page and "@import" not in page and "url(" not in page
+    assert not re.search(r"<script[^>]*\bsrc=", page)
+
+
+def test_every_figure_is_embedded_and_written_beside_as_png_and_svg(report):
+    path, page = report
+    files = sorted(p.name for p in path.parent.iterdir())
+    expected = sorted(
+        ["report.html", *(f"{f}.png" for f in FIGURES), *(f"{f}.svg" for f in FIGURES)]
+    )
+    assert files == expected
+    for name in FIGURES:
+        png = (path.parent / f"{name}.png").read_bytes()
+        assert base64.b64encode(png).decode("ascii") in page
+        image = matplotlib.image.imread(io.BytesIO(png))
+        assert image.shape[0] > 300 and image.shape[1] > 500
+        assert float(image[..., :3].std()) > 0.05  # not a blank page
+        root = ElementTree.parse(path.parent / f"{name}.svg").getroot()
+        assert root.tag == "{http://www.w3.org/2000/svg}svg"
+        assert f'id="figure-{name}"' in page
+    assert page.count('<img alt="') == len(FIGURES)
+
+
+def test_embedded_animation_data_has_every_frame(report, result):
+    _, page = report
+    data = embedded_data(page)
+    n_frames = result.sizes["time"]
+    assert len(data["time"]) == n_frames
+    assert_allclose(data["time"], result.time.values, atol=1e-6)
+    assert data["sources"] == SOURCES
+    assert data["colors"] == {s: source_colors(result.source.values)[s] for s in SOURCES}
+    assert data["contact"] == [bool(c) for c in result.contact.values]
+    for point in result.point.values:
+        # positions are rounded to 0.1 mm
+        assert_allclose(
+            data["points"][point], result.point_position.sel(point=point).values, atol=5e-5
+        )
+    for source in SOURCES:
+        for segment in result.segment.values:
+            values = result.acceleration.sel(source=source, segment=segment).values
+            # accelerations are rounded to 0.001 m/s²
+            assert_allclose(data["acceleration"][source][segment], values, atol=5e-4)
+    assert_allclose(data["cop"], result.cop.values, atol=5e-5)
+    # one arrow scale in the animation and in the stick figures
+    assert data["scale"] == arrow_scale(result, SOURCES)
+    assert f"{data['scale']:g} m/s² per cm" in page
+
+
+def test_summary_shows_trial_frames_duration_sources_notes_and_model(report, result):
+    _, page = report
+    assert html.escape("walk <1> & run.csv") in page and "walk <1>" not in page
+    assert "401 (100 Hz)" in page
+    assert "4.000 s" in page
+    for note in result.attrs["notes"]:
+        assert f"<li>{html.escape(note)}</li>" in page
+    for label in ("gravity", "knee moment", "total"):
+        assert label in page
+    for segment, mass in zip(result.segment.values, result.segment_mass.values, strict=True):
+        assert f"<td>{segment}</td><td>{mass:.3f}</td>" in page
+    assert page.index('id="summary"') < page.index('id="validation"') < page.index('id="animation"')
+
+
+def test_animation_data_refuses_an_empty_result(result):
+    empty = result.copy(deep=True)
+    empty["acceleration"] = empty.acceleration * 0.0
+    with pytest.raises(InputError, match="nothing to animate"):
+        animation_data(empty)
+
+
+def cheap_figures(monkeypatch, fail_at=None):
+    """Stand-ins for the figures and their rendering; rendering fails at call ``fail_at``."""
+    calls = []
+
+    def render(figure):
+        calls.append(figure)
+        if len(calls) == fail_at:
+            raise RuntimeError("disk full while rendering")
+        return b"\x89PNG fake", b"<svg/>"
+
+    for name in ("grf_check_figure", "stick_figure", "power_figure", "grf_figure"):
+        monkeypatch.setattr(report_module, name, lambda *args, name=name, **kwargs: name)
+    monkeypatch.setattr(report_module, "_render", render)
+    return calls
+
+
+def test_a_failure_while_rendering_writes_nothing(result, tmp_path, monkeypatch):
+    calls = cheap_figures(monkeypatch, fail_at=3)
+    with pytest.raises(RuntimeError, match="disk full"):
+        write_report(result, tmp_path / "out")
+    assert calls == ["grf_check_figure", "stick_figure", "power_figure"]
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_failure_while_writing_leaves_no_report_and_no_temporary_file(
+    result, tmp_path, monkeypatch
+):
+    cheap_figures(monkeypatch)
+    real_replace = os.replace
+
+    def replace(source, target):
+        if Path(target).name == "report.html":
+            raise OSError(28, "No space left on device")
+        real_replace(source, target)
+
+    monkeypatch.setattr(report_module.os, "replace", replace)
+    with pytest.raises(InputError, match="No space left on device"):
+        write_report(result, tmp_path)
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert "report.html" not in names
+    assert [n for n in names if n.endswith(".tmp")] == []
+    # the same call succeeds once the disk does
+    monkeypatch.setattr(report_module.os, "replace", real_replace)
+    assert write_report(result, tmp_path).is_file()
+
+
+def test_bad_source_or_folder_raises_before_anything_is_written(result, tmp_path):
+    with pytest.raises(InputError, match="unknown source 'soleus'"):
+        write_report(result, tmp_path / "a", source="soleus")
+    empty = result.copy(deep=True)
+    empty["acceleration"] = empty.acceleration.where(empty.source != "gravity", 0.0)
+    with pytest.raises(InputError, match="'gravity' induces no acceleration"):
+        write_report(empty, tmp_path / "b", source="gravity")
+    file = tmp_path / "file"
+    file.write_text("x")
+    with pytest.raises(InputError, match="not a folder"):
+        write_report(result, file)
+    with pytest.raises(InputError, match="lacks column"):
+        write_report(result, tmp_path / "c", validation=pd.DataFrame({"time": [0.0]}))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
+
+
+# --- a real browser -------------------------------------------------------------------------
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--window-size=1000,900",
+    "--remote-debugging-pipe",
+]
+
+
+class Browser:
+    """Headless Chromium driven over the DevTools protocol on a pipe (fds 3 and 4).
+
+    Messages are JSON objects, each ended by a NUL byte; no websocket is needed.
+    """
+
+    def __init__(self, profile: Path):
+        to_browser, self._write = os.pipe()
+        self._read, from_browser = os.pipe()
+        # The child's ends above fd 9, so that moving them to fds 3 and 4 overwrites neither;
+        ends = [fcntl.fcntl(fd, fcntl.F_DUPFD, 10) for fd in (to_browser, from_browser)]
+        for fd in (to_browser, from_browser):
+            os.close(fd)
+        # A Python trampoline moves them to fds 3 and 4 and becomes Chromium (a POSIX shell
+        # cannot redirect fds above 9).
+        trampoline = (
+            "import os, sys; os.dup2(int(sys.argv[1]), 3); os.dup2(int(sys.argv[2]), 4); "
+            "os.execv(sys.argv[3], sys.argv[3:])"
+        )
+        command = [CHROMIUM, *FLAGS, f"--user-data-dir={profile}"]
+        self.process = subprocess.Popen(
+            [sys.executable, "-c", trampoline, *map(str, ends), *command],
+            pass_fds=ends,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        for fd in ends:
+            os.close(fd)
+        self._buffer = b""
+        self._id = 0
+        self.events = []
+        self.session = None
+
+    def send(self, method, params=None, timeout=30.0):
+        self._id += 1
+        message = {"id": self._id, "method": method, "params": params or {}}
+        if self.session is not None and not method.startswith(("Target.", "Browser.")):
+            message["sessionId"] = self.session
+        os.write(self._write, json.dumps(message).encode() + b"\0")
+        deadline = time.monotonic() + timeout
+        while True:
+            reply = self._next(deadline)
+            if reply.get("id") == self._id:
+                if "error" in reply:
+                    raise RuntimeError(f"{method}: {reply['error']}")
+                return reply["result"]
+            self.events.append(reply)
+
+    def wait_for(self, method, timeout=30.0):
+        deadline = time.monotonic() + timeout
+        while not any(event.get("method") == method for event in self.events):
+            self.events.append(self._next(deadline))
+
+    def evaluate(self, expression):
+        reply = self.send("Runtime.evaluate", {"expression": expression, "returnByValue": True})
+        if "exceptionDetails" in reply:
+            raise AssertionError(f"{expression}: {reply['exceptionDetails']}")
+        return reply["result"].get("value")
+
+    def errors(self):
+        found = []
+        for event in self.events:
+            method, params = event.get("method"), event.get("params", {})
+            if method == "Runtime.exceptionThrown":
+                found.append(params["exceptionDetails"].get("text"))
+            elif method == "Runtime.consoleAPICalled" and params["type"] in ("error", "assert"):
+                found.append([arg.get("value") for arg in params["args"]])
+            elif method == "Log.entryAdded" and params["entry"]["level"] == "error":
+                found.append(params["entry"]["text"])
+        return found
+
+    def _next(self, deadline):
+        while b"\0" not in self._buffer:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise TimeoutError("Chromium did not answer")
+            ready, _, _ = select.select([self._read], [], [], remaining)
+            if ready:
+                chunk = os.read(self._read, 1 << 20)
+                if not chunk:
+                    raise RuntimeError("Chromium closed the DevTools pipe")
+                self._buffer += chunk
+        message, self._buffer = self._buffer.split(b"\0", 1)
+        return json.loads(message)
+
+    def close(self):
+        try:
+            self.send("Browser.close", timeout=5.0)
+        except (RuntimeError, TimeoutError, OSError):
+            pass
+        try:
+            self.process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        os.close(self._write)
+        os.close(self._read)
+
+
+@pytest.fixture
+def browser(tmp_path):
+    if not os.access(CHROMIUM, os.X_OK):
+        pytest.skip(
+            "headless Chromium not found at /usr/bin/chromium (Debian: apt-get install -y "
+            "chromium): the report's animation is not run in a browser"
+        )
+    browser = Browser(tmp_path / "profile")
+    try:
+        (page,) = [
+            t for t in browser.send("Target.getTargets")["targetInfos"] if t["type"] == "page"
+        ]
+        attached = browser.send(
+            "Target.attachToTarget", {"targetId": page["targetId"], "flatten": True}
+        )
+        browser.session = attached["sessionId"]
+        for domain in ("Page", "Runtime", "Log"):
+            browser.send(f"{domain}.enable")
+        yield browser
+    finally:
+        browser.close()
+
+
+def canvas_pixels(browser):
+    """The canvas as an RGB float array (0–1), from a clipped screenshot."""
+    browser.evaluate("document.getElementById('stick-canvas').scrollIntoView()")
+    box = browser.evaluate(
+        "(() => { const r = document.getElementById('stick-canvas').getBoundingClientRect();"
+        " return [r.left + scrollX, r.top + scrollY, r.width, r.height]; })()"
+    )
+    clip = dict(zip(("x", "y", "width", "height"), box, strict=True), scale=1)
+    shot = browser.send("Page.captureScreenshot", {"format": "png", "clip": clip})
+    image = matplotlib.image.imread(io.BytesIO(base64.b64decode(shot["data"])))
+    return image[..., :3]
+
+
+def pixels_of(image, hex_color):
+    rgb = np.array([int(hex_color[i : i + 2], 16) / 255 for i in (1, 3, 5)])
+    # antialiased edges blend; the inside of a 4-px stroke keeps the colour within 3/255
+    return int(np.sum(np.all(np.abs(image - rgb) < 3 / 255, axis=-1)))
+
+
+def wait_until(browser, expression, timeout=10.0):
+    deadline = time.monotonic() + timeout
+    while not browser.evaluate(expression):
+        if time.monotonic() > deadline:
+            raise AssertionError(f"still false after {timeout} s: {expression}")
+        time.sleep(0.05)
+
+
+def test_report_runs_in_a_real_browser(report, browser, tmp_path):
+    path, _ = report
+    browser.send("Page.navigate", {"url": path.resolve().as_uri() + "#autoplay"})
+    browser.wait_for("Page.loadEventFired")
+    assert browser.evaluate("window.inducedgait.nFrames") == 401
+    # #autoplay starts the animation: the frames advance by themselves
+    assert browser.evaluate("window.inducedgait.playing()") is True
+    wait_until(browser, "window.inducedgait.frame() > 5")
+    browser.evaluate("document.getElementById('play-button').click()")
+    assert browser.evaluate("window.inducedgait.playing()") is False
+
+    assert browser.evaluate("window.inducedgait.setFrame(150)") == 150
+    assert browser.evaluate("document.getElementById('frame-slider').value") == "150"
+    label = browser.evaluate("document.getElementById('frame-label').textContent")
+    assert "frame 151 of 401, t = 1.500 s" in label
+    colors = source_colors(SOURCES)
+    browser.evaluate("window.inducedgait.setZoom(5)")
+    browser.evaluate("window.inducedgait.setSource('knee')")
+    image = canvas_pixels(browser)
+    matplotlib.image.imsave(tmp_path / "canvas-knee.png", image)
+    assert pixels_of(image, colors["knee"]) > 50  # the knee moment's arrows are drawn
+    assert pixels_of(image, colors["gravity"]) == 0
+    assert pixels_of(image, "#4d4d4d") > 200  # the stick
+    browser.evaluate("window.inducedgait.setSource('gravity')")
+    image = canvas_pixels(browser)
+    assert pixels_of(image, colors["gravity"]) > 50
+    assert pixels_of(image, colors["knee"]) == 0
+    label = browser.evaluate("document.getElementById('frame-label').textContent")
+    assert label.endswith("arrows: gravity")
+
+    shot = browser.send("Page.captureScreenshot", {"format": "png"})
+    page = matplotlib.image.imread(io.BytesIO(base64.b64decode(shot["data"])))
+    assert float(page[..., :3].std()) > 0.05  # a page with content, not a blank one
+    assert browser.errors() == []
+    # the error collector works: a console error is seen
+    browser.evaluate("console.error('probe')")
+    browser.evaluate("1")
+    assert browser.errors() == [["probe"]]
