@@ -315,3 +315,47 @@ def test_a_bad_muscle_file_is_one_line(trial_file, tmp_path, capsys):
     assert main([*arguments, "--out", str(out)]) == 2
     assert "elbow" in one_error_line(capsys)
     assert not out.exists()
+
+
+def test_a_c3d_with_both_legs_analyses_one_with_the_other_as_contralateral(tmp_path, capsys):
+    from .test_io_c3d import write_walker
+
+    path = tmp_path / "walk.c3d"
+    write_walker(path)
+    arguments = [
+        "analyze",
+        str(path),
+        "--body-mass",
+        "70",
+        "--side",
+        "left",
+        "--contralateral",
+        "other-side",
+        "--max-gap",
+        "10",
+        "--out",
+        str(tmp_path / "o"),
+    ]
+    assert main(arguments) == 0
+    printed = capsys.readouterr().out
+    assert "converted to m" in printed and "contralateral" in printed
+    sources = set(pd.read_csv(tmp_path / "o" / "power.csv").source)
+    assert "contralateral" in sources
+
+
+def test_a_c3d_without_the_mapped_labels_lists_what_it_has(tmp_path, capsys):
+    from .test_io_c3d import LABELS, write_walker
+
+    path = tmp_path / "walk.c3d"
+    write_walker(path, labels=tuple(f"M{i}" for i, _ in enumerate(LABELS)))
+    out = tmp_path / "out"
+    assert main(["analyze", str(path), "--body-mass", "70", "--out", str(out)]) == 2
+    line = one_error_line(capsys)
+    assert "walk.c3d" in line and "M0" in line
+    assert not out.exists()
+
+
+def test_other_side_needs_a_file_with_both_legs(trial_file, tmp_path, capsys):
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", "--contralateral", "other-side"]
+    assert main([*arguments, "--out", str(tmp_path / "o")]) == 2
+    assert "other-side" in one_error_line(capsys)

@@ -12,12 +12,15 @@ import logging
 import math
 import sys
 from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import NoReturn
 
 import pandas as pd
 
-from .errors import InducedGaitError
+from .errors import InducedGaitError, InputError
+from .io.c3d import read_c3d
 from .io.example import EXAMPLE_BODY_MASS, example_trial
+from .io.opensim import read_trc_trial
 from .io.results import write_tables_atomic
 from .pipeline import (
     CONTACT_MODELS,
@@ -71,7 +74,21 @@ def _cutoff(text: str) -> float | None:
 
 
 def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
-    parser.add_argument("trial", metavar="TRIAL", help="trial table (.csv, DESIGN §2)")
+    parser.add_argument(
+        "trial", metavar="TRIAL", help="trial table (.csv, DESIGN §2), or a .c3d or .trc file"
+    )
+    lab = parser.add_argument_group("C3D and TRC files")
+    lab.add_argument("--side", choices=("right", "left"), default="right", help="leg to analyse")
+    lab.add_argument("--marker-map", metavar="MAP.toml", help="marker labels of the points")
+    lab.add_argument("--forces", metavar="GRF.mot", help="OpenSim ground-reaction file (.trc)")
+    lab.add_argument(
+        "--max-gap", metavar="FRAMES", type=int, default=10, help="longest gap filled (10)"
+    )
+    lab.add_argument(
+        "--progression",
+        choices=("+x", "-x", "+y", "-y"),
+        help="the lab axis of walking (default: detected)",
+    )
     body = parser.add_mutually_exclusive_group()
     body.add_argument("--model", metavar="MODEL.toml", help="segment parameters (DESIGN §2)")
     body.add_argument(
@@ -117,9 +134,10 @@ def _add_leg_options(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--contralateral",
-        metavar="OTHER.csv|half-cycle",
+        metavar="OTHER.csv|other-side|half-cycle",
         help="the other leg's trial table (same frames): its hip force and moment become the "
-        "source 'contralateral'; 'half-cycle': this leg's own, half a gait cycle later",
+        "source 'contralateral'; 'other-side': the other leg of the same C3D/TRC file; "
+        "'half-cycle': this leg's own, half a gait cycle later",
     )
     parser.add_argument(
         "--muscles",
@@ -213,6 +231,30 @@ def _checked(result) -> pd.DataFrame | None:
     return validation_table(result) if bool(result["contact"].any()) else None
 
 
+def _read(arguments: argparse.Namespace, side: str):
+    """The trial: a path for a table, read here with the lab options for C3D and TRC files."""
+    suffix = Path(arguments.trial).suffix.lower()
+    options = {
+        "side": side,
+        "marker_map": arguments.marker_map,
+        "max_gap": arguments.max_gap,
+        "contact_threshold": arguments.contact_threshold,
+        "progression": arguments.progression,
+        "start": arguments.start,
+        "end": arguments.end,
+    }
+    if suffix == ".c3d":
+        return read_c3d(arguments.trial, **options)
+    if suffix == ".trc":
+        return read_trc_trial(arguments.trial, forces=arguments.forces, **options)
+    if side != arguments.side:
+        raise InputError(
+            "--contralateral other-side needs a .c3d or .trc file with both legs",
+            file=arguments.trial,
+        )
+    return arguments.trial
+
+
 def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str], tuple | None]:
     """The tables to write, the notes and lines to print, and what to report, for a command."""
     if arguments.command == "demo":
@@ -224,19 +266,23 @@ def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str], tup
         ]
         written = {"example_trial.csv": trial, **tables(result)}
         return written, result.attrs["notes"], summary, (result, _checked(result), None)
+    trial = _read(arguments, arguments.side)
     if arguments.command == "inverse":
-        result = inverse(arguments.trial, arguments.model, **_options(arguments))
+        result = inverse(trial, arguments.model, **_options(arguments))
         lines = [f"inverse dynamics of {result.sizes['time']} frames of {result.attrs['trial']}"]
         return {"joint_moments.csv": inverse_table(result)}, result.attrs["notes"], lines, None
+    other = arguments.contralateral
+    if other == "other-side":
+        other = _read(arguments, "left" if arguments.side == "right" else "right")
     legs = {
-        "contralateral": arguments.contralateral,
+        "contralateral": other,
         "belt_speed": arguments.belt_speed,
         "model_kind": arguments.model_kind,
         "muscles": arguments.muscles,
         "per_unit": arguments.per_unit,
     }
     options = {**_options(arguments), **legs}
-    result = analyze(arguments.trial, arguments.model, **options, contact=arguments.contact)
+    result = analyze(trial, arguments.model, **options, contact=arguments.contact)
     lines = [
         f"analysed {result.sizes['time']} frames of {result.attrs['trial']}: {_sources(result)}"
     ]
@@ -253,10 +299,10 @@ def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str], tup
     summaries = []
     for contact in VALIDATED_CONTACT_MODELS:
         if contact == arguments.contact:
-            other = result
+            alternative = result
         else:
-            other = analyze(arguments.trial, arguments.model, **options, contact=contact)
-        summary = validation_summary(other, validation_table(other))
+            alternative = analyze(trial, arguments.model, **options, contact=contact)
+        summary = validation_summary(alternative, validation_table(alternative))
         summaries.append(summary.assign(contact=contact)[["contact", *summary.columns]])
     summary = pd.concat(summaries, ignore_index=True)
     shown = summary[summary.part != "stance"].drop(columns=["end", "n_frames"])
