@@ -266,3 +266,45 @@ def test_the_arguments_are_not_modified():
     before = markers.positions.copy()
     lab_trial(markers)
     assert_array_equal(markers.positions, before)
+
+
+def test_a_lower_body_marker_set_puts_the_shoulder_on_the_pelvis_vertical_axis():
+    from numpy.testing import assert_allclose
+
+    from inducedgait.io.markers import LabMarkers, lab_trial
+
+    n = 20
+    time = np.arange(n) / 100.0
+    walk = np.column_stack([1.2 * time, np.zeros(n), np.zeros(n)])  # lab x forward, z up
+    # Pelvis tilted forward by 10° about the lab's right axis (-y here): up is tilted too.
+    tilt = np.radians(10.0)
+    forward = np.array([np.cos(tilt), 0.0, -np.sin(tilt)])
+    up = np.array([np.sin(tilt), 0.0, np.cos(tilt)])
+    hip = walk + [0.0, -0.08, 0.92]
+    centre = walk + [0.0, 0.0, 0.95]
+    markers = {
+        "RASI": centre + 0.07 * forward + [0.0, -0.12, 0.0],
+        "LASI": centre + 0.07 * forward + [0.0, 0.12, 0.0],
+        "SACR": centre - 0.10 * forward,
+        "RHJC": hip,
+        "RKNE": hip + [0.0, 0.0, -0.45],
+        "RANK": hip + [0.0, 0.0, -0.88],
+        "RTOE": hip + [0.15, 0.0, -0.95],
+    }
+    labels = tuple(markers)
+    positions = np.stack([markers[label] for label in labels], axis=1)
+    trial = lab_trial(
+        LabMarkers(time, labels, positions, source="lower.c3d"),
+        side="right",
+        marker_map=None,
+        max_gap=10,
+        contact_threshold=20.0,
+        progression="+x",
+        start=None,
+        end=None,
+    )
+    # Winter: HAT 0.288 of body height, thigh + shank 0.491 of it (here 0.45 + 0.43 m).
+    length = 0.288 / 0.491 * 0.88
+    shoulder = hip[:, [0, 2]] + length * up[[0, 2]]
+    assert_allclose(trial.points["shoulder"], shoulder, atol=1e-9)
+    assert any("no shoulder marker" in note for note in trial.notes)

@@ -99,6 +99,11 @@ PELVIS_BUILT_IN: Mapping[str, tuple[str, ...]] = MappingProxyType(
 
 #: The token that asks for the Harrington hip.
 _HARRINGTON = "harrington"
+#: A lower-body marker set: the shoulder is placed on the pelvis' vertical axis (see lab_trial).
+_FROM_PELVIS = "pelvis"
+#: Winter (2009), Fig. 4.1: hip (greater trochanter) to shoulder (glenohumeral joint) 0.288 of
+#: body height; hip to ankle (thigh + shank) 0.491 of it.
+_HAT_PER_LEG = 0.288 / 0.491
 
 #: Where the heel and toe are, when no marker gives them: behind the ankle and ahead of the mtp
 #: by these fractions of the ankle → mtp distance (a foot of ~0.14 m: heel ~6 cm behind the
@@ -421,6 +426,39 @@ def _wanted(candidates: tuple[str | tuple[str, ...], ...]) -> str:
     return ", ".join(_describe(c) for c in candidates if c != _HARRINGTON)
 
 
+def _shoulder_from_pelvis(
+    filled: Mapping[str, np.ndarray], pelvis: Mapping[str, str], lab: Mapping[str, np.ndarray]
+) -> tuple[np.ndarray, str]:
+    """A shoulder point for a lower-body marker set, and how it was placed.
+
+    The HAT axis is taken as the pelvis' vertical axis through the hip: perpendicular to the
+    inter-ASIS line and to the line from the sacrum (or PSIS midpoint) to the ASIS midpoint
+    (the ISB pelvis frame's y axis). Its length is Winter's 0.288 of body height, the height
+    estimated from the mean thigh + shank length (0.491 of it). The trunk is thereby assumed
+    to move with the pelvis.
+    """
+    right, left = filled[pelvis["rasi"]], filled[pelvis["lasi"]]
+    back = (
+        filled[pelvis["sacrum"]]
+        if "sacrum" in pelvis
+        else (filled[pelvis["rpsi"]] + filled[pelvis["lpsi"]]) / 2
+    )
+    lateral = right - left
+    forward = (right + left) / 2 - back
+    up = np.cross(lateral, forward)
+    up /= np.linalg.norm(up, axis=1, keepdims=True)
+    leg = np.linalg.norm(lab["hip"] - lab["knee"], axis=1) + np.linalg.norm(
+        lab["knee"] - lab["ankle"], axis=1
+    )
+    length = _HAT_PER_LEG * float(np.mean(leg))
+    text = (
+        f"shoulder ← no shoulder marker: {length:.3f} m up the pelvis' vertical axis from the "
+        "hip (HAT length 0.288 of a body height estimated from the leg, Winter 2009; the trunk "
+        "is assumed to move with the pelvis)"
+    )
+    return lab["hip"] + length * up, text
+
+
 def lab_trial(
     markers: LabMarkers,
     plates: Sequence[Plate] = (),
@@ -506,13 +544,15 @@ def lab_trial(
 
     chosen: dict[str, str | tuple[str, ...]] = {}
     missing = []
+    pelvis = _pick_pelvis(labels, pelvis_map)
     for point in POINTS:
         candidate = _pick(labels, wanted[point])
-        if candidate is None:
+        if candidate is None and point == "shoulder" and pelvis is not None:
+            chosen[point] = _FROM_PELVIS
+        elif candidate is None:
             missing.append(f"{side} {point} ({_wanted(wanted[point])})")
         else:
             chosen[point] = candidate
-    pelvis = _pick_pelvis(labels, pelvis_map)
     if chosen.get("hip") == _HARRINGTON and pelvis is None:
         del chosen["hip"]
         missing.append(
@@ -536,10 +576,11 @@ def lab_trial(
     def group(candidate: str | tuple[str, ...]) -> tuple[str, ...]:
         return (candidate,) if isinstance(candidate, str) else candidate
 
+    derived = (_HARRINGTON, _FROM_PELVIS)
     required_labels = {
-        label for point, c in chosen.items() if c != _HARRINGTON for label in group(c)
+        label for point, c in chosen.items() if c not in derived for label in group(c)
     }
-    if chosen["hip"] == _HARRINGTON and pelvis is not None:
+    if (chosen["hip"] == _HARRINGTON or chosen["shoulder"] == _FROM_PELVIS) and pelvis:
         required_labels |= set(pelvis.values())
     optional_labels = {label for c in optional.values() for label in group(c)} - required_labels
     trajectories = {
@@ -558,8 +599,8 @@ def lab_trial(
     def position(candidate: str | tuple[str, ...]) -> np.ndarray:
         return np.mean([filled[label] for label in group(candidate)], axis=0)
 
-    lab = {point: position(c) for point, c in chosen.items() if c != _HARRINGTON}
-    used = [f"{point} ← {_describe(c)}" for point, c in chosen.items() if c != _HARRINGTON]
+    lab = {point: position(c) for point, c in chosen.items() if c not in derived}
+    used = [f"{point} ← {_describe(c)}" for point, c in chosen.items() if c not in derived]
     if chosen["hip"] == _HARRINGTON:
         assert pelvis is not None
         sacrum = (
@@ -575,6 +616,10 @@ def lab_trial(
             3,
             f"hip ← Harrington et al. (2007) from {pelvis['rasi']}, {pelvis['lasi']}, {back}",
         )
+    if chosen["shoulder"] == _FROM_PELVIS:
+        assert pelvis is not None
+        lab["shoulder"], text = _shoulder_from_pelvis(filled, pelvis, lab)
+        used.append(text)
     foot_lab = {
         (side, "ankle"): lab["ankle"],
         (side, "mtp"): lab["mtp"],
