@@ -261,10 +261,18 @@ def test_misspelt_segment_gets_a_suggestion(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("name", ["foot_l", "shank_l", "thigh_l", "foot_r"])
-def test_two_legged_segments_are_refused_for_now(tmp_path: Path, name: str) -> None:
-    error = _error(tmp_path, GOOD + f"[segments.{name}]\nmass = 1.0\n")
-    assert error.key == f"segments.{name}"
-    assert "two-legged models are not supported yet" in str(error)
+def test_the_other_legs_tables_default_key_by_key(tmp_path: Path, name: str) -> None:
+    from inducedgait.io.model_toml import read_other_leg
+
+    path = tmp_path / "model.toml"
+    path.write_text(GOOD + f"[segments.{name}]\nmass = 1.5\n")
+    analysed, other = read_model(path), read_other_leg(path)
+    index = ["foot", "shank", "thigh"].index(name[:-2])
+    assert other.segments[index].mass == 1.5
+    assert other.segments[index].com == analysed.segments[index].com
+    assert [s.mass for s in analysed.segments][index] != 1.5
+    error = _error(tmp_path, GOOD + f"[segments.{name}]\nmass = -1.0\n")
+    assert error.key == f"segments.{name}.mass"
 
 
 @pytest.mark.parametrize("name", SEGMENTS)

@@ -22,7 +22,7 @@ from .events import gait_cycles, normalise, stance_events
 from .induced import induced_accelerations
 from .inverse import inverse_dynamics
 from .io import read_trial
-from .io.model_toml import read_model
+from .io.model_toml import read_model, read_other_leg
 from .io.muscles_toml import read_muscles
 from .io.table import trial_from_frame
 from .io.trial import Trial
@@ -505,12 +505,14 @@ def analyze(
     external = {}
     if model_kind not in MODEL_KINDS:
         raise InputError(f"unknown model kind {model_kind!r}; choose {', '.join(MODEL_KINDS)}")
+    # The other leg's segments: a model file's [segments.foot_l] … tables, else the same model.
+    other_model = read_other_leg(model) if isinstance(model, str | os.PathLike) else model
     if model_kind == "bilateral":
         if contralateral is None or (
             isinstance(contralateral, str) and contralateral == "half-cycle"
         ):
             raise InputError("the two-legged model needs the other leg's trial (--contralateral)")
-        other = _prepare(contralateral, model, **options)
+        other = _prepare(contralateral, other_model, **options)
         body, kinematics, contact_position, active, moments, more = _bilateral(
             leg, other, moments, contact, cutoff
         )
@@ -519,8 +521,8 @@ def analyze(
         external["contralateral"], note = _half_cycle_load(leg)
         notes.append(note)
     elif contralateral is not None:
-        # The same model for the other leg's segments (Winter's table: scaled to its lengths).
-        other = _prepare(contralateral, model, **options)
+        # Winter's table is scaled to the other leg's own lengths.
+        other = _prepare(contralateral, other_model, **options)
         external["contralateral"] = _contralateral_load(leg, other)
         notes.append(
             f"contralateral: hip force and moment of {other.trial.source} by inverse dynamics"

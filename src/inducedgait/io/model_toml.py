@@ -19,9 +19,9 @@ table per segment of the one-leg chain::
 
 Every problem raises :class:`~inducedgait.errors.ModelError` naming the file and the key
 (``segments.foot.mass``). The other leg's segments of the two-legged model (``foot_l, shank_l,
-thigh_l`` or ``_r``) are recognised and refused until that model exists; supporting them means
-accepting those names in :func:`model_from_mapping`, defaulting each to the analysed leg's table,
-and building the bilateral preset instead of :func:`~inducedgait.model.one_leg_model`.
+thigh_l`` or ``_r``, DESIGN §2) are checked like the others; :func:`read_model` builds the analysed
+leg's model and :func:`read_other_leg` the other leg's, each of its tables defaulting to the
+analysed leg's.
 """
 
 from __future__ import annotations
@@ -35,10 +35,10 @@ from collections.abc import Mapping
 from typing import Any
 
 from ..errors import ModelError
-from ..model import ONE_LEG_POINTS, Model, one_leg_model
+from ..model import ONE_LEG_POINTS, Model, Segment, one_leg_model
 from .files import read_text
 
-__all__ = ["model_from_mapping", "read_model", "read_toml"]
+__all__ = ["model_from_mapping", "read_model", "read_other_leg", "read_toml"]
 
 #: Top-level keys of a model file.
 _TOP_KEYS = ("gravity", "body_mass", "segments", "muscles")
@@ -52,7 +52,7 @@ _SEGMENT_KEYS = {
 }
 _REQUIRED_SEGMENT_KEYS = ("mass", "com", "inertia")
 
-#: The other leg's segments in the two-legged model (DESIGN §2), not supported yet.
+#: The other leg's segments in the two-legged model (DESIGN §2).
 _OTHER_LEG_SEGMENTS = tuple(
     f"{name}_{side}" for side in ("l", "r") for name in ONE_LEG_POINTS if name != "hat"
 )
@@ -199,14 +199,22 @@ def model_from_mapping(data: Mapping[str, Any], *, source: str) -> Model:
             file=source,
             key="segments",
         )
+    suffixes = {name[-2:] for name in segments if name in _OTHER_LEG_SEGMENTS}
+    if len(suffixes) > 1:
+        raise ModelError("the other leg is either _l or _r, not both", file=source, key="segments")
     for name in segments:
         if name in _OTHER_LEG_SEGMENTS:
-            raise ModelError(
-                "two-legged models are not supported yet; "
-                f"give only the one-leg segments {', '.join(ONE_LEG_POINTS)}",
-                file=source,
-                key=f"segments.{name}",
-            )
+            proximal, distal = ONE_LEG_POINTS[name[:-2]]
+            try:
+                Segment(
+                    name,
+                    *_segment(_with_defaults(segments, name), name, source),
+                    proximal=proximal,
+                    distal=distal,
+                )
+            except ModelError as err:
+                raise ModelError(err.message, file=source, key=err.key) from err
+            continue
         if name not in ONE_LEG_POINTS:
             raise ModelError(
                 f"unknown segment{_suggestion(name, ONE_LEG_POINTS)}; "
@@ -227,6 +235,64 @@ def model_from_mapping(data: Mapping[str, Any], *, source: str) -> Model:
         return one_leg_model(parameters, **options)
     except ModelError as err:
         raise ModelError(err.message, file=source, key=err.key) from err
+
+
+def read_other_leg(path: str | os.PathLike[str]) -> Model:
+    """Read the other leg's model of a two-legged model file (DESIGN §2).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A model TOML file; ``[segments.foot_l]``, ``[segments.shank_l]``, ``[segments.thigh_l]``
+        (or ``_r``) describe the other leg, each defaulting to the analysed leg's table.
+        Units: kg, m, kg m².
+
+    Returns
+    -------
+    Model
+        A one-leg model (foot, shank, thigh, HAT) with the other leg's segments.
+
+    Raises
+    ------
+    ModelError
+        As :func:`read_model`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> text = "".join(
+    ...     f"[segments.{name}]\\nmass = {mass}\\ncom = 0.45\\ninertia = 0.05\\n"
+    ...     for name, mass in [("foot", 1.0), ("shank", 3.4), ("thigh", 7.3), ("hat", 49.5),
+    ...                        ("thigh_l", 7.9)])
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = Path(folder) / "model.toml"
+    ...     _ = path.write_text(text)
+    ...     other = read_other_leg(path)
+    >>> [segment.mass for segment in other.segments]
+    [1.0, 3.4, 7.9, 49.5]
+    """
+    data = read_toml(path)
+    segments = data.get("segments")
+    if isinstance(segments, Mapping):
+        suffix = next((n[-2:] for n in segments if n in _OTHER_LEG_SEGMENTS), "_l")
+        merged = {
+            name: _with_defaults(segments, name + suffix) if name != "hat" else table
+            for name, table in segments.items()
+            if name in ONE_LEG_POINTS
+        }
+        data = {**data, "segments": merged}
+    return model_from_mapping(data, source=str(path))
+
+
+def _with_defaults(segments: Mapping[str, Any], name: str) -> object:
+    """The other leg's table ``name`` (e.g. ``foot_l``), each key defaulting to the analysed
+    leg's; the analysed leg's table itself where there is none."""
+    base = segments.get(name[:-2], {})
+    table = segments.get(name)
+    if not isinstance(table, Mapping) or not isinstance(base, Mapping):
+        return base if table is None else table
+    return {**base, **table}
 
 
 def _segment(table: object, name: str, source: str) -> tuple[float, float, float, float]:
