@@ -11,7 +11,11 @@ __all__ = ["read_text"]
 
 
 def read_text(
-    path: str | os.PathLike[str], *, kind: str, error: type[InducedGaitError] = InputError
+    path: str | os.PathLike[str],
+    *,
+    kind: str,
+    error: type[InducedGaitError] = InputError,
+    latin1: bool = False,
 ) -> str:
     """The UTF-8 text of a file (a byte-order mark is dropped).
 
@@ -23,6 +27,9 @@ def read_text(
         What the file should be, for messages: ``"CSV"``, ``"TOML"``.
     error : type, default InputError
         The error to raise, with ``file=str(path)``.
+    latin1 : bool, default False
+        Read a file that is not UTF-8 as Latin-1 instead of refusing it (some motion-capture
+        software writes its text files so).
 
     Returns
     -------
@@ -55,6 +62,8 @@ def read_text(
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as err:
+        if latin1:
+            return data.decode("latin-1")
         raise error(
             f"not UTF-8 text (byte 0x{data[err.start]:02x} at byte offset {err.start}); "
             f"save it as UTF-8 {kind}",

@@ -31,6 +31,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import InputError
+from .files import read_text
 from .markers import LabMarkers, lab_trial
 from .plates import Plate
 from .trial import Trial
@@ -48,21 +49,8 @@ _TRC_KEYS = ("DataRate", "NumFrames", "NumMarkers", "Units")
 
 
 def _text(path: str | os.PathLike[str], what: str) -> str:
-    """A text file's contents; OS and decoding failures as InputError."""
-    name = str(path)
-    try:
-        return Path(path).read_text(encoding="utf-8-sig")
-    except FileNotFoundError as err:
-        raise InputError("no such file", file=name) from err
-    except IsADirectoryError as err:
-        raise InputError(f"is a folder, not a {what} file", file=name) from err
-    except UnicodeDecodeError as err:
-        try:
-            return Path(path).read_text(encoding="latin-1")
-        except OSError:
-            raise InputError(f"not a {what} text file", file=name) from err
-    except OSError as err:
-        raise InputError(f"cannot read: {err.strerror or err}", file=name) from err
+    """A text file's contents (UTF-8, else Latin-1); failures as InputError."""
+    return read_text(path, kind=what, latin1=True)
 
 
 def read_trc(path: str | os.PathLike[str]) -> LabMarkers:

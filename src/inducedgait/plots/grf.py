@@ -16,6 +16,7 @@ import xarray as xr
 from matplotlib.figure import Figure
 
 from ..errors import InputError
+from ..validation import VALIDATION_COLUMNS
 from . import (
     MEASURED_COLOR,
     _check_sources,
@@ -30,16 +31,6 @@ from . import (
 
 __all__ = ["VALIDATION_COLUMNS", "grf_check_figure", "grf_figure"]
 
-#: Columns of the ``validate`` command's table (DESIGN §2).
-VALIDATION_COLUMNS = (
-    "time",
-    "grf_x_measured",
-    "grf_y_measured",
-    "grf_x_model",
-    "grf_y_model",
-    "p_muscle",
-    "p_segments",
-)
 _COMPONENTS = (
     ("y", "vertical GRF (N)\n+ up: support"),
     ("x", "horizontal GRF (N)\n+ forward: propulsion, − braking"),
