@@ -359,3 +359,45 @@ def test_other_side_needs_a_file_with_both_legs(trial_file, tmp_path, capsys):
     arguments = ["analyze", str(trial_file), "--body-mass", "70", "--contralateral", "other-side"]
     assert main([*arguments, "--out", str(tmp_path / "o")]) == 2
     assert "other-side" in one_error_line(capsys)
+
+
+def truncated_c3d(tmp_path):
+    from .test_io_c3d import write_walker
+
+    path = tmp_path / "walk.c3d"
+    write_walker(path)
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    return path
+
+
+def bad_trc(tmp_path):
+    path = tmp_path / "walk.trc"
+    path.write_text("not a trc file\n1\t2\t3\n")
+    return path
+
+
+def inch_c3d(tmp_path):
+    from .test_io_c3d import write_walker
+
+    path = tmp_path / "walk.c3d"
+    write_walker(path, units="inch")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("make", "words"),
+    [
+        (truncated_c3d, ["walk.c3d", "truncated"]),
+        (bad_trc, ["walk.trc", "PathFileType"]),
+        (inch_c3d, ["walk.c3d", "inch"]),
+    ],
+)
+def test_bad_lab_files_give_one_line(make, words, tmp_path, capsys):
+    path = make(tmp_path)
+    out = tmp_path / "out"
+    assert main(["analyze", str(path), "--body-mass", "70", "--out", str(out)]) == 2
+    line = one_error_line(capsys)
+    for word in words:
+        assert word in line
+    assert not out.exists()
