@@ -17,6 +17,7 @@ from typing import NoReturn
 
 import pandas as pd
 
+from .batch import add_batch_arguments, batch_command
 from .errors import InducedGaitError, InputError
 from .io.c3d import read_c3d
 from .io.example import EXAMPLE_BODY_MASS, example_trial
@@ -204,6 +205,14 @@ def _parser() -> argparse.ArgumentParser:
     report_parser.add_argument(
         "--source", metavar="NAME", help="draw the stick figures of this source only"
     )
+    batch_parser = commands.add_parser(
+        "batch",
+        help="analyse many trials, in parallel on Dask, resumable, with a combined table",
+        description="Run analyze (and --validate) on every trial matching the patterns; write "
+        "OUT/<trial>/, summary.csv and combined.parquet (needs pip install inducedgait[batch] "
+        "for more than one worker).",
+    )
+    add_batch_arguments(batch_parser)
     demo_parser = commands.add_parser(
         "demo",
         help="analyse the built-in synthetic example trial",
@@ -336,6 +345,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     arguments = _parser().parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
+    if arguments.command == "batch":
+        return batch_command(arguments)
     try:
         written, notes, lines, report = _run(arguments)
         paths = []

@@ -1,0 +1,1238 @@
+"""Many trials at once: ``inducedgait batch`` on Dask, resumable, with a combined dataset.
+
+Every trial is analysed by :func:`run_trial`, a pure ``(trial, settings) -> (paths, summary
+row)`` task (STYLE §6): it writes ``out/<trial stem>/`` and returns what it wrote and one row of
+``summary.csv``. :func:`run_batch` submits them all and gathers the rows as they finish:
+
+* **Where**: ``workers=1`` without a scheduler runs the trials one after the other in this
+  process (no cluster to start, no dask needed); ``workers=N`` starts a Dask ``LocalCluster`` of
+  ``N`` worker processes with one thread each; ``scheduler=ADDRESS`` uses an existing Dask
+  distributed cluster unchanged (its workers must import the same inducedgait and see the same
+  files: the trials and ``out`` on a shared file system).
+* **Failure isolation**: an exception in a trial (bad input, a singular system, even a bug) or
+  a worker that died running it becomes a ``failed`` row with the message; the batch goes on.
+* **Outputs**: per trial the three CSV files of ``inducedgait analyze``, with
+  ``validate`` also ``validation.csv`` and ``validation_summary.csv``, and
+  ``normalised.parquet`` (the trial's part of the combined dataset). They are written to
+  temporary files and renamed into place, and the file ``.inducedgait-hash`` is written last,
+  so a folder holds a complete set with its hash file, or nothing of ours.
+* **Resuming**: the hash is a SHA-256 of the trial file's bytes, of the model and
+  contralateral files' bytes, of every setting and of the package version. A trial whose hash
+  file matches and whose outputs are all there is not run again: its summary row is read back
+  (``reused`` is true). Failed trials are always run again.
+* **Interrupting** (Ctrl-C) cancels what has not started, closes a local cluster (its worker
+  processes ignore SIGINT and finish the trial they are running), removes the temporary and
+  incomplete files of the trials that did not finish, writes ``summary.csv`` with the trials
+  finished so far and re-raises :class:`KeyboardInterrupt`. On a cluster given by
+  ``scheduler`` the trials running at that moment cannot be stopped: they finish, all or
+  nothing, by themselves. ``summary.csv`` is also rewritten (atomically) at most every two
+  seconds while the batch runs, so a killed batch leaves a usable one.
+* **Combined dataset** (``combined.parquet``, written only when a batch completes): one tidy
+  table, a row per trial × cycle × source × quantity × item × sample, with columns ``trial,
+  normalised_over, cycle, cycle_percent, source, quantity, item, value``. Quantities are those
+  of the CSV files: ``ax, ay`` (m/s²), ``alpha`` (rad/s²), ``p_linear, p_angular`` (W) of each
+  segment and ``fx, fy`` (N) of each joint and ``ground``. Each complete gait cycle (heel strike
+  to the next heel strike of the analysed foot) is resampled on 101 samples, 0 … 100 %, by
+  linear interpolation; a trial without a complete cycle (the squat of
+  :func:`~inducedgait.example_trial`) is resampled over its whole length instead, and
+  ``normalised_over`` says ``whole trial`` there and in ``summary.csv``.
+
+Heel strikes are the rising edges of the result's ``contact``, at the midpoint between the two
+frames that bracket each edge (the rule of ``events.stance_events`` for a boolean contact).
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import glob
+import hashlib
+import importlib.metadata
+import itertools
+import json
+import math
+import os
+import secrets
+import signal
+import sys
+import threading
+import time
+import tomllib
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Any, TextIO
+
+import numpy as np
+import pandas as pd
+
+from .errors import InducedGaitError, InputError
+from .io.results import write_csv_atomic, write_tables_atomic
+from .pipeline import analyze, tables
+from .validation import validation_summary, validation_table
+
+__all__ = [
+    "TrialSettings",
+    "add_batch_arguments",
+    "batch_command",
+    "expand",
+    "read_settings",
+    "run_batch",
+    "run_trial",
+]
+
+#: Keys a settings table may give per trial, overriding the command-line defaults.
+SETTINGS_KEYS = ("body_mass", "model", "contralateral", "belt_speed")
+#: The file written last in a trial's folder: its hash, outputs and summary row (JSON).
+HASH_FILE = ".inducedgait-hash"
+#: Every output a trial's folder may hold (removed again when the trial is redone).
+OUTPUT_FILES = (
+    "induced_accelerations.csv",
+    "reactions.csv",
+    "power.csv",
+    "validation.csv",
+    "validation_summary.csv",
+    "normalised.parquet",
+)
+#: Samples of a normalised cycle, 0 … 100 %.
+N_SAMPLES = 101
+#: Units of the combined dataset's quantities.
+UNITS = {
+    "ax": "m/s^2",
+    "ay": "m/s^2",
+    "alpha": "rad/s^2",
+    "p_linear": "W",
+    "p_angular": "W",
+    "fx": "N",
+    "fy": "N",
+}
+#: Columns of ``summary.csv``; ``validate`` adds :data:`VALIDATION_FIGURES`.
+SUMMARY_COLUMNS = (
+    "trial",
+    "file",
+    "status",
+    "error",
+    "reused",
+    "n_frames",
+    "duration",
+    "n_cycles",
+    "normalised_over",
+    "body_mass",
+    "model",
+    "contralateral",
+    "belt_speed",
+    "elapsed_analyze",
+    "elapsed_write",
+    "elapsed_total",
+    "notes",
+    "hash",
+)
+#: The whole-trial figures of :func:`~inducedgait.validation.validation_summary`.
+VALIDATION_FIGURES = (
+    "grf_rms_x",
+    "grf_max_x",
+    "grf_rms_y",
+    "grf_max_y",
+    "power_rms",
+    "power_max",
+)
+#: Bump when the outputs change for the same inputs, so that old folders are redone.
+_OUTPUT_FORMAT = 1
+#: Least time between two rewrites of ``summary.csv`` while a batch runs. Units: s.
+_SUMMARY_INTERVAL = 2.0
+
+Progress = Callable[[dict, int, int], None]
+
+
+@dataclass(frozen=True)
+class TrialSettings:
+    """What one trial is analysed with: the command-line defaults, overridden per trial.
+
+    Parameters
+    ----------
+    model : Path, optional
+        Model file (TOML, DESIGN §2); ``None`` uses ``body_mass`` with Winter's table.
+    body_mass : float, optional
+        Units: kg.
+    contralateral : Path, optional
+        The other leg's trial table.
+    belt_speed : float, optional
+        Treadmill belt speed; ``None``: detected. Units: m/s.
+    cutoff : float or None, default 6.0
+        Low-pass cutoff; ``None``: no filtering. Units: Hz.
+    contact_threshold : float, default 20.0
+        Units: N.
+    validate : bool, default False
+        Also write the paper's two checks (``validation.csv``, ``validation_summary.csv``).
+
+    Examples
+    --------
+    >>> TrialSettings(body_mass=70.0).cutoff
+    6.0
+    """
+
+    model: Path | None = None
+    body_mass: float | None = None
+    contralateral: Path | None = None
+    belt_speed: float | None = None
+    cutoff: float | None = 6.0
+    contact_threshold: float = 20.0
+    validate: bool = False
+
+
+# --- finding trials and their settings ------------------------------------------------------
+
+
+def expand(patterns: Sequence[str | os.PathLike[str]]) -> list[Path]:
+    """The trial files that glob patterns match, in order, each once.
+
+    Parameters
+    ----------
+    patterns : sequence of str or path-like
+        File names or patterns (``*``, ``?``, ``[…]``; ``**`` for any depth of folders).
+
+    Returns
+    -------
+    list of Path
+        Each pattern's files, sorted, in the order of the patterns; a file matched again is
+        left out. Folders are ignored.
+
+    Raises
+    ------
+    InputError
+        If no pattern is given, or a pattern matches no file.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     for name in ("b.csv", "a.csv", "notes.txt"):
+    ...         _ = (Path(folder) / name).write_text("")
+    ...     found = expand([f"{folder}/*.csv", f"{folder}/a.csv"])
+    >>> [path.name for path in found]
+    ['a.csv', 'b.csv']
+    """
+    if not patterns:
+        raise InputError("no trial patterns given")
+    found: list[Path] = []
+    seen: set[Path] = set()
+    for pattern in patterns:
+        text = os.fspath(pattern)
+        matches = sorted(Path(name) for name in glob.glob(text, recursive=True))
+        files = [path for path in matches if path.is_file()]
+        if not files:
+            raise InputError(f"no trial file matches {text!r}")
+        for path in files:
+            key = path.resolve()
+            if key not in seen:
+                seen.add(key)
+                found.append(path)
+    return found
+
+
+def read_settings(path: str | os.PathLike[str]) -> dict[str, dict[str, Any]]:
+    """Per-trial settings from a small CSV or TOML table keyed by the trial's file name.
+
+    Parameters
+    ----------
+    path : str or path-like
+        ``.csv``: a column ``trial`` (file names such as ``walk01.csv``) and any of the columns
+        ``body_mass`` (kg), ``model``, ``contralateral`` (file paths) and ``belt_speed`` (m/s);
+        an empty cell leaves the default. ``.toml``: one table per trial,
+        ``["walk01.csv"]`` with the same keys. Relative paths are relative to this file's folder.
+
+    Returns
+    -------
+    dict
+        File name -> the settings it gives (``model`` and ``contralateral`` as Paths).
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read, has an unknown key or column, a trial twice, a value of the
+        wrong kind, or both ``model`` and ``body_mass`` for one trial.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     table = Path(folder) / "subjects.csv"
+    ...     _ = table.write_text("trial,body_mass,belt_speed\\nwalk01.csv,72.5,\\n")
+    ...     read_settings(table)
+    {'walk01.csv': {'body_mass': 72.5}}
+    """
+    path = Path(path)
+    source = str(path)
+    try:
+        if path.suffix.lower() == ".toml":
+            with path.open("rb") as handle:
+                document = tomllib.load(handle)
+            entries = _toml_entries(document, source)
+        elif path.suffix.lower() == ".csv":
+            entries = _csv_entries(path, source)
+        else:
+            raise InputError("settings must be a .csv or .toml table", file=source)
+    except (OSError, tomllib.TOMLDecodeError, pd.errors.ParserError, UnicodeDecodeError) as err:
+        raise InputError(f"cannot read the settings: {err}", file=source) from err
+    return {
+        name: _checked_entry(values, name, source, path.parent) for name, values in entries.items()
+    }
+
+
+def _toml_entries(document: dict, source: str) -> dict[str, dict]:
+    entries = {}
+    for name, values in document.items():
+        if not isinstance(values, dict):
+            raise InputError(
+                f'expected a table per trial (["{name}"] with {", ".join(SETTINGS_KEYS)}), '
+                f"got a {type(values).__name__}",
+                file=source,
+                key=name,
+            )
+        entries[name] = values
+    return entries
+
+
+def _csv_entries(path: Path, source: str) -> dict[str, dict]:
+    frame = pd.read_csv(path, dtype=str, keep_default_na=False)
+    columns = [str(column).strip() for column in frame.columns]
+    if "trial" not in columns:
+        raise InputError("the settings table needs a column 'trial' (file names)", file=source)
+    unknown = [column for column in columns if column not in ("trial", *SETTINGS_KEYS)]
+    if unknown:
+        raise InputError(
+            f"unknown column {unknown[0]!r}; the columns are trial, {', '.join(SETTINGS_KEYS)}",
+            file=source,
+            column=unknown[0],
+        )
+    frame.columns = columns
+    entries: dict[str, dict] = {}
+    for _, record in frame.iterrows():
+        name = record["trial"].strip()
+        if name in entries:
+            raise InputError(f"trial {name!r} is listed twice", file=source, column="trial")
+        values = {}
+        for key in SETTINGS_KEYS:
+            text = record.get(key, "").strip()
+            if not text:
+                continue
+            if key in ("body_mass", "belt_speed"):
+                try:
+                    values[key] = float(text)
+                except ValueError:
+                    raise InputError(
+                        f"trial {name}: expected a number, got {text!r}", file=source, column=key
+                    ) from None
+            else:
+                values[key] = text
+        entries[name] = values
+    return entries
+
+
+def _checked_entry(values: dict, name: str, source: str, folder: Path) -> dict[str, Any]:
+    checked: dict[str, Any] = {}
+    for key, value in values.items():
+        where = f"{name}.{key}"
+        if key not in SETTINGS_KEYS:
+            raise InputError(
+                f"unknown setting; a trial may set {', '.join(SETTINGS_KEYS)}",
+                file=source,
+                key=where,
+            )
+        if key in ("body_mass", "belt_speed"):
+            number = isinstance(value, int | float) and not isinstance(value, bool)
+            if not (number and math.isfinite(value)) or (key == "body_mass" and value <= 0):
+                kind = "a positive number of kg" if key == "body_mass" else "a number of m/s"
+                raise InputError(f"expected {kind}, got {value!r}", file=source, key=where)
+            checked[key] = float(value)
+        else:
+            if not isinstance(value, str) or not value.strip():
+                raise InputError(f"expected a file path, got {value!r}", file=source, key=where)
+            checked[key] = folder / value.strip()
+    if "model" in checked and "body_mass" in checked:
+        raise InputError("give a model or a body mass, not both", file=source, key=name)
+    return checked
+
+
+def _settings_per_trial(
+    trials: Sequence[Path], defaults: TrialSettings, table: Mapping[str, dict], source: str
+) -> list[TrialSettings]:
+    names = {path.name for path in trials}
+    missing = [name for name in table if name not in names]
+    if missing:
+        raise InputError(
+            f"lists trial {missing[0]!r}, which no pattern matched (keys are file names, "
+            "e.g. walk01.csv)",
+            file=source,
+        )
+    settings = []
+    for path in trials:
+        given = dict(table.get(path.name, {}))
+        # A trial's own model replaces the default body mass, and its own body mass the model.
+        if "model" in given:
+            given.setdefault("body_mass", None)
+        if "body_mass" in given:
+            given.setdefault("model", None)
+        settings.append(replace(defaults, **given))
+    return settings
+
+
+def _check_stems(trials: Sequence[Path]) -> None:
+    stems: dict[str, Path] = {}
+    for path in trials:
+        if path.stem in stems:
+            raise InputError(
+                f"{stems[path.stem]} and {path} would share the output folder {path.stem}/; "
+                "rename one"
+            )
+        stems[path.stem] = path
+
+
+# --- one trial --------------------------------------------------------------------------------
+
+
+def _file_digest(path: Path | None) -> str | None:
+    if path is None:
+        return None
+    digest = hashlib.sha256()
+    try:
+        with open(path, "rb") as handle:
+            for block in iter(lambda: handle.read(1 << 20), b""):
+                digest.update(block)
+    except OSError as err:
+        return f"unreadable: {err.strerror or err}"
+    return digest.hexdigest()
+
+
+def _version() -> str:
+    try:
+        return importlib.metadata.version("inducedgait")
+    except importlib.metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def _digest(trial: Path, settings: TrialSettings) -> str:
+    """SHA-256 of the trial's and its files' contents, the settings and the package version."""
+    record = asdict(settings) | {
+        "format": _OUTPUT_FORMAT,
+        "inducedgait": _version(),
+        "trial": _file_digest(trial),
+        "model": _file_digest(settings.model),
+        "contralateral": _file_digest(settings.contralateral),
+    }
+    return hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()
+
+
+def _heel_strikes(time_: np.ndarray, contact: np.ndarray) -> np.ndarray:
+    """Times of the contact's rising edges, midway between the two frames that bracket each.
+
+    To be replaced by ``events.stance_events(time, contact)[0]`` (NaN-free part): the same rule.
+    """
+    contact = np.asarray(contact, dtype=bool)
+    rising = np.flatnonzero(~contact[:-1] & contact[1:])
+    return 0.5 * (time_[rising] + time_[rising + 1])
+
+
+def _normalise(
+    time_: np.ndarray, values: np.ndarray, start: float, end: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Linear interpolation of ``values`` along its first axis on 0 … 100 % of start … end.
+
+    To be replaced by ``events.normalise``: the same interpolation for finite values.
+    """
+    sample = np.linspace(start, end, N_SAMPLES)
+    i_frame = np.clip(np.searchsorted(time_, sample, side="right") - 1, 0, time_.size - 2)
+    weight = (sample - time_[i_frame]) / (time_[i_frame + 1] - time_[i_frame])
+    weight = weight.reshape((-1,) + (1,) * (values.ndim - 1))
+    resampled = (1.0 - weight) * values[i_frame] + weight * values[i_frame + 1]
+    return np.linspace(0.0, 100.0, N_SAMPLES), resampled
+
+
+def _normalised_table(result, trial: str):
+    """The trial's part of the combined dataset (a pyarrow Table), its cycles and their span."""
+    import pyarrow as pa
+
+    time_ = result["time"].values
+    strikes = _heel_strikes(time_, result["contact"].values)
+    cycles = [(float(a), float(b)) for a, b in itertools.pairwise(strikes)]
+    over = "gait cycle"
+    if not cycles:
+        cycles, over = [(float(time_[0]), float(time_[-1]))], "whole trial"
+    segments = [str(s) for s in result.segment.values]
+    joints = [str(j) for j in result.joint.values]
+
+    def frames_first(name: str, item: str) -> np.ndarray:
+        return result[name].transpose("time", "source", item, ...).values
+
+    acceleration = frames_first("acceleration", "segment")
+    force = frames_first("reaction_force", "joint")
+    blocks = [
+        ("ax", acceleration[..., 0], segments),
+        ("ay", acceleration[..., 1], segments),
+        ("alpha", frames_first("angular_acceleration", "segment"), segments),
+        ("p_linear", frames_first("power_linear", "segment"), segments),
+        ("p_angular", frames_first("power_angular", "segment"), segments),
+        ("fx", force[..., 0], joints),
+        ("fy", force[..., 1], joints),
+    ]
+    values = np.concatenate([block for _, block, _ in blocks], axis=2)  # time, source, column
+    quantities = list(UNITS)
+    items = list(dict.fromkeys(segments + joints))
+    quantity_code = np.concatenate(
+        [np.full(len(names), quantities.index(q)) for q, _, names in blocks]
+    )
+    item_code = np.concatenate([[items.index(name) for name in names] for _, _, names in blocks])
+    sources = [str(s) for s in result.source.values]
+    n_source, n_column = values.shape[1:]
+    per_cycle = n_source * n_column * N_SAMPLES
+    parts = []
+    for start, end in cycles:
+        percent, resampled = _normalise(time_, values, start, end)
+        parts.append(resampled.transpose(1, 2, 0).ravel())  # source, column, sample
+    n_rows = per_cycle * len(cycles)
+    column = np.tile(np.repeat(np.arange(n_column), N_SAMPLES), n_source * len(cycles))
+
+    def categories(codes: np.ndarray, names: list[str]) -> pa.DictionaryArray:
+        return pa.DictionaryArray.from_arrays(
+            pa.array(codes.astype(np.int32)), pa.array(names, pa.string())
+        )
+
+    table = pa.table(
+        {
+            "trial": categories(np.zeros(n_rows), [trial]),
+            "normalised_over": categories(np.zeros(n_rows), [over]),
+            "cycle": np.repeat(np.arange(len(cycles), dtype=np.int32), per_cycle),
+            "cycle_percent": np.tile(percent, n_rows // N_SAMPLES),
+            "source": categories(
+                np.tile(np.repeat(np.arange(n_source), n_column * N_SAMPLES), len(cycles)),
+                sources,
+            ),
+            "quantity": categories(quantity_code[column], quantities),
+            "item": categories(item_code[column], items),
+            "value": np.concatenate(parts),
+        }
+    )
+    return table.replace_schema_metadata({"units": json.dumps(UNITS)}), len(cycles), over
+
+
+def _temporary(target: Path) -> Path:
+    return target.with_name(f".{target.name}.{secrets.token_hex(4)}.tmp")
+
+
+def _write_atomic(target: Path, write: Callable[[Any], None]) -> None:
+    """Write through ``write(binary handle)`` to a temporary file, flush, rename into place."""
+    temporary = _temporary(target)
+    try:
+        with open(temporary, "xb") as handle:
+            write(handle)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(temporary, target)
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+
+
+#: Dictionary-encode only the label columns (encoding the values costs time and saves nothing).
+_LABELS = ["trial", "normalised_over", "source", "quantity", "item"]
+
+
+def _write_parquet(table, target: Path) -> None:
+    import pyarrow.parquet as pq
+
+    # No statistics: a trial's file is only read whole, into combined.parquet (3× faster).
+    options = {"use_dictionary": _LABELS, "write_statistics": False}
+    _write_atomic(target, lambda handle: pq.write_table(table, handle, **options))
+
+
+def _clear(folder: Path, *, keep_complete: bool = False) -> None:
+    """Remove our temporary files from a trial's folder and, unless it is complete, its outputs.
+
+    With ``keep_complete`` a folder whose hash file exists is left with its outputs (only the
+    temporary files go); without, the hash file goes first, so the folder is never taken for
+    complete while it is being emptied. An empty folder is removed.
+    """
+    if not folder.is_dir():
+        return
+    names = (*OUTPUT_FILES, HASH_FILE)
+    for path in folder.glob(".*.tmp"):
+        if any(path.name.startswith(f".{name}.") for name in names):
+            path.unlink(missing_ok=True)
+    if keep_complete and (folder / HASH_FILE).exists():
+        return
+    (folder / HASH_FILE).unlink(missing_ok=True)
+    for name in OUTPUT_FILES:
+        (folder / name).unlink(missing_ok=True)
+    try:
+        folder.rmdir()
+    except OSError:
+        pass
+
+
+def _clear_temporaries(out: Path) -> None:
+    """Remove leftover temporary files of ``summary.csv`` and ``combined.parquet``.
+
+    An interruption that falls between creating such a file and taking charge of it leaves it.
+    """
+    for name in ("summary.csv", "combined.parquet"):
+        for path in out.glob(f".{name}.*.tmp"):
+            path.unlink(missing_ok=True)
+
+
+def _settings_columns(settings: TrialSettings) -> dict[str, Any]:
+    return {
+        "body_mass": settings.body_mass,
+        "model": "" if settings.model is None else str(settings.model),
+        "contralateral": "" if settings.contralateral is None else str(settings.contralateral),
+        "belt_speed": settings.belt_speed,
+    }
+
+
+def _failed_row(trial: Path, settings: TrialSettings, message: str, digest: str) -> dict:
+    row = dict.fromkeys(SUMMARY_COLUMNS, math.nan)
+    row |= {"trial": trial.stem, "file": str(trial), "status": "failed", "error": message}
+    row |= {"reused": False, "normalised_over": "", "notes": "", "hash": digest}
+    row |= _settings_columns(settings)
+    if settings.validate:
+        row |= dict.fromkeys(VALIDATION_FIGURES, math.nan)
+    return row
+
+
+def _message(error: BaseException) -> str:
+    if isinstance(error, InducedGaitError):
+        return str(error)
+    # Not bad input but a bug (or a resource running out): say so, with the exception's type.
+    return f"unexpected {type(error).__name__}: {error}"
+
+
+def run_trial(
+    trial: str | os.PathLike[str], settings: TrialSettings, out: str | os.PathLike[str]
+) -> tuple[list[Path], dict]:
+    """Analyse one trial into ``out/<trial stem>/``: the task that a batch runs for each trial.
+
+    Parameters
+    ----------
+    trial : str or path-like
+        The trial table (DESIGN §2).
+    settings : TrialSettings
+        Model, options and whether to validate.
+    out : str or path-like
+        The batch's output folder; the trial's outputs go to its subfolder named by the
+        trial's stem.
+
+    Returns
+    -------
+    paths : list of Path
+        The files written (none when the trial failed).
+    row : dict
+        The trial's row of ``summary.csv`` (module docstring): ``status`` is ``ok`` or
+        ``failed`` with ``error``.
+
+    Notes
+    -----
+    Pure in the sense that matters for a batch: the outputs depend only on the arguments and
+    the files they name, and nothing is modified but the trial's own folder. Any
+    :class:`Exception` becomes a ``failed`` row and an empty folder; an interruption
+    (:class:`KeyboardInterrupt`) empties the folder too and is re-raised.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from inducedgait import example_trial
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = Path(folder) / "squat.csv"
+    ...     example_trial(duration=1.0).to_csv(path, index=False)
+    ...     paths, row = run_trial(path, TrialSettings(body_mass=70.0), Path(folder) / "out")
+    ...     names = sorted(p.name for p in (Path(folder) / "out" / "squat").iterdir())
+    >>> row["status"], row["normalised_over"], names[0]
+    ('ok', 'whole trial', '.inducedgait-hash')
+    """
+    start = time.perf_counter()
+    trial = Path(trial)
+    folder = Path(out) / trial.stem
+    digest = _digest(trial, settings)
+    _clear(folder)
+    try:
+        result = analyze(
+            trial,
+            settings.model,
+            body_mass=settings.body_mass,
+            cutoff=settings.cutoff,
+            contact_threshold=settings.contact_threshold,
+            contralateral=settings.contralateral,
+            belt_speed=settings.belt_speed,
+        )
+        written = tables(result)
+        figures = {}
+        if settings.validate:
+            table = validation_table(result)
+            summary = validation_summary(result, table)
+            written |= {"validation.csv": table, "validation_summary.csv": summary}
+            whole = summary[summary["part"] == "trial"].iloc[0]
+            figures = {name: float(whole[name]) for name in VALIDATION_FIGURES}
+        normalised, n_cycles, over = _normalised_table(result, trial.stem)
+        analysed = time.perf_counter()
+        paths = write_tables_atomic(written, folder)
+        _write_parquet(normalised, folder / "normalised.parquet")
+        paths.append(folder / "normalised.parquet")
+        time_ = result["time"].values
+        row = {
+            "trial": trial.stem,
+            "file": str(trial),
+            "status": "ok",
+            "error": "",
+            "reused": False,
+            "n_frames": int(time_.size),
+            "duration": float(time_[-1] - time_[0]),
+            "n_cycles": n_cycles if over == "gait cycle" else 0,
+            "normalised_over": over,
+            **_settings_columns(settings),
+            "elapsed_analyze": analysed - start,
+            "elapsed_write": math.nan,
+            "elapsed_total": math.nan,
+            "notes": "; ".join(str(note) for note in result.attrs["notes"]),
+            "hash": digest,
+            **figures,
+        }
+        finished = time.perf_counter()
+        row["elapsed_write"] = finished - analysed
+        row["elapsed_total"] = finished - start
+        record = {"hash": digest, "outputs": [path.name for path in paths], "row": row}
+        text = json.dumps(record, indent=1).encode()
+        _write_atomic(folder / HASH_FILE, lambda handle: handle.write(text))
+    except Exception as error:
+        _clear(folder)
+        row = _failed_row(trial, settings, _message(error), digest)
+        row["elapsed_total"] = time.perf_counter() - start
+        return [], row
+    except BaseException:
+        _clear(folder)
+        raise
+    return paths, row
+
+
+def _reusable(folder: Path, digest: str) -> dict | None:
+    """The summary row stored with a complete, up-to-date folder, else None."""
+    try:
+        record = json.loads((folder / HASH_FILE).read_text())
+        if record["hash"] != digest or record["row"]["status"] != "ok":
+            return None
+        if not all((folder / name).is_file() for name in record["outputs"]):
+            return None
+        return {**record["row"], "reused": True}
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+# --- many trials ------------------------------------------------------------------------------
+
+
+def _require(module: str) -> None:
+    try:
+        __import__(module)
+    except ImportError as err:
+        raise InducedGaitError(
+            f"inducedgait batch needs {module}: pip install 'inducedgait[batch]'"
+        ) from err
+
+
+class _Summary:
+    """The rows finished so far, written to ``summary.csv`` at most every few seconds."""
+
+    def __init__(self, path: Path, trials: Sequence[Path], validate: bool) -> None:
+        self.path = path
+        self.rows: list[dict | None] = [None] * len(trials)
+        self.columns = [*SUMMARY_COLUMNS, *(VALIDATION_FIGURES if validate else ())]
+        self.written = -math.inf
+
+    def add(self, index: int, row: dict) -> None:
+        self.rows[index] = row
+        if time.monotonic() - self.written >= _SUMMARY_INTERVAL:
+            self.write()
+
+    def frame(self) -> pd.DataFrame:
+        rows = [row for row in self.rows if row is not None]
+        return pd.DataFrame(rows, columns=self.columns)
+
+    def write(self) -> None:
+        write_csv_atomic(self.frame(), self.path)
+        self.written = time.monotonic()
+
+
+def _run_here(jobs: list[tuple[int, Path, TrialSettings]], out: Path, finish) -> None:
+    for index, trial, settings in jobs:
+        _, row = run_trial(trial, settings, out)
+        finish(index, row)
+
+
+@contextlib.contextmanager
+def _workers_ignore_ctrl_c() -> Iterator[None]:
+    """Start worker processes with SIGINT ignored (they keep it), then restore this process's.
+
+    Ctrl-C reaches every process of the terminal's group: the workers would each die with a
+    traceback. Ignoring it there leaves the interruption to this process, which stops them.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _run_on_dask(
+    jobs: list[tuple[int, Path, TrialSettings]],
+    out: Path,
+    finish,
+    *,
+    workers: int,
+    scheduler: str | None,
+) -> None:
+    import logging
+
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    try:
+        if scheduler is None:
+            with _workers_ignore_ctrl_c():
+                cluster = LocalCluster(
+                    n_workers=workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=":0",  # any free port: 8787 may be taken
+                    # Worker trouble becomes a failed row; its log lines would bury the bar.
+                    silence_logs=logging.CRITICAL,
+                )
+            client = Client(cluster)
+        else:
+            client = Client(scheduler)
+    except (OSError, TimeoutError) as err:
+        if cluster is not None:
+            cluster.close()
+        where = "start a local cluster" if scheduler is None else f"reach the scheduler {scheduler}"
+        raise InducedGaitError(f"cannot {where}: {err}") from err
+    futures = {}
+    try:
+        for index, trial, settings in jobs:
+            future = client.submit(run_trial, trial, settings, out, pure=False)
+            futures[future] = (index, trial, settings)
+        for future in as_completed(futures):
+            index, trial, settings = futures[future]
+            try:
+                _, row = future.result()
+            except Exception as error:  # e.g. KilledWorker: its workers died running it
+                # Given up, so no worker runs it any more: remove what a dead one left.
+                _clear(out / trial.stem)
+                row = _failed_row(trial, settings, _message(error), _digest(trial, settings))
+            finish(index, row)
+            future.release()
+    finally:
+        for future in futures:
+            future.cancel()
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _write_combined(out: Path, summary: _Summary) -> Path:
+    import pyarrow.parquet as pq
+
+    target = out / "combined.parquet"
+    paths = [
+        out / row["trial"] / "normalised.parquet"
+        for row in summary.rows
+        if row is not None and row["status"] == "ok"
+    ]
+
+    def write(handle) -> None:
+        writer = None
+        try:
+            for path in paths:
+                table = pq.read_table(path)
+                if writer is None:
+                    # Statistics of the labels let readers skip row groups (one per trial).
+                    statistics = [*_LABELS, "cycle"]
+                    options = {"use_dictionary": _LABELS, "write_statistics": statistics}
+                    writer = pq.ParquetWriter(handle, table.schema, **options)
+                writer.write_table(table)
+        finally:
+            if writer is not None:
+                writer.close()
+
+    if paths:
+        _write_atomic(target, write)
+    return target
+
+
+def run_batch(
+    trials: Sequence[str | os.PathLike[str]],
+    out: str | os.PathLike[str],
+    *,
+    model: str | os.PathLike[str] | None = None,
+    body_mass: float | None = None,
+    settings: str | os.PathLike[str] | None = None,
+    cutoff: float | None = 6.0,
+    contact_threshold: float = 20.0,
+    belt_speed: float | None = None,
+    validate: bool = False,
+    workers: int = 1,
+    scheduler: str | None = None,
+    progress: Progress | None = None,
+) -> pd.DataFrame:
+    """Analyse many trials, each into ``out/<stem>/``, with a summary and a combined dataset.
+
+    Parameters
+    ----------
+    trials : sequence of str or path-like
+        Trial files (see :func:`expand` for patterns); their stems must differ.
+    out : str or path-like
+        Output folder: one subfolder per trial, ``summary.csv`` and ``combined.parquet``.
+    model : str or path-like, optional
+        Default model file (DESIGN §2).
+    body_mass : float, optional
+        Default body mass for Winter's table. Units: kg.
+    settings : str or path-like, optional
+        Per-trial settings table (:func:`read_settings`); each trial's entries override the
+        defaults above (its ``model`` replaces the default ``body_mass`` and vice versa).
+    cutoff : float or None, default 6.0
+        Low-pass cutoff; ``None``: no filtering. Units: Hz.
+    contact_threshold : float, default 20.0
+        Units: N.
+    belt_speed : float, optional
+        Default treadmill belt speed (``None``: detected per trial). Units: m/s.
+    validate : bool, default False
+        Also write each trial's ``validation.csv`` and ``validation_summary.csv`` and put the
+        whole-trial figures in the summary.
+    workers : int, default 1
+        1: run in this process, one trial after the other; more: a Dask ``LocalCluster`` of
+        that many worker processes, one thread each.
+    scheduler : str, optional
+        Address of an existing Dask distributed scheduler (``tcp://host:8786``) to run on
+        instead; it must see the same files.
+    progress : callable, optional
+        Called as ``progress(row, n_done, n_trials)`` after each trial (reused ones too) with
+        its summary row.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``summary.csv``: one row per trial in the order given (module docstring).
+
+    Raises
+    ------
+    InputError
+        On bad settings, colliding stems, or ``workers`` not a positive integer.
+    InducedGaitError
+        If dask or pyarrow is missing, or the cluster cannot be started or reached.
+    KeyboardInterrupt
+        When interrupted, after stopping the workers, removing incomplete outputs and writing
+        ``summary.csv`` with the trials done so far.
+
+    Notes
+    -----
+    A bad trial never stops the batch: its row says ``failed`` and why. Trials whose folder
+    holds up-to-date outputs (same hash) are not run again (``reused``). ``combined.parquet``
+    is written when every trial has a row. Paths are made absolute before they go to the
+    workers (and so appear in the summary's ``file`` column).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from inducedgait import example_trial
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     for i, duration in enumerate((1.0, 1.2)):
+    ...         example_trial(duration=duration).to_csv(f"{folder}/squat{i}.csv", index=False)
+    ...     trials = expand([f"{folder}/squat*.csv"])
+    ...     first = run_batch(trials, f"{folder}/out", body_mass=70.0)
+    ...     again = run_batch(trials, f"{folder}/out", body_mass=70.0)
+    >>> first.status.tolist(), again.reused.tolist()
+    (['ok', 'ok'], [True, True])
+    """
+    paths = [Path(trial) for trial in trials]
+    if not paths:
+        raise InputError("no trials to analyse")
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise InputError(f"workers must be a positive whole number, got {workers!r}")
+    if scheduler is not None and workers != 1:
+        raise InputError("give workers or a scheduler, not both: the cluster has its own workers")
+    _check_stems(paths)
+    defaults = TrialSettings(
+        model=None if model is None else Path(model),
+        body_mass=body_mass,
+        belt_speed=belt_speed,
+        cutoff=cutoff,
+        contact_threshold=contact_threshold,
+        validate=validate,
+    )
+    table = {} if settings is None else read_settings(settings)
+    per_trial = _settings_per_trial(paths, defaults, table, str(settings))
+    # Absolute paths, for workers that may run elsewhere (they need the same file system).
+    paths = [path.absolute() for path in paths]
+    per_trial = [
+        replace(
+            one,
+            model=None if one.model is None else one.model.absolute(),
+            contralateral=None if one.contralateral is None else one.contralateral.absolute(),
+        )
+        for one in per_trial
+    ]
+    _require("pyarrow")
+    if workers > 1 or scheduler is not None:
+        _require("distributed")
+    out = Path(out).absolute()
+    out.mkdir(parents=True, exist_ok=True)
+    _clear_temporaries(out)
+    summary = _Summary(out / "summary.csv", paths, validate)
+    n_done = 0
+
+    def finish(index: int, row: dict) -> None:
+        nonlocal n_done
+        n_done += 1
+        summary.add(index, row)
+        if progress is not None:
+            progress(row, n_done, len(paths))
+
+    reused, jobs = {}, []
+    for index, (trial, trial_settings) in enumerate(zip(paths, per_trial, strict=True)):
+        row = _reusable(out / trial.stem, _digest(trial, trial_settings))
+        if row is None:
+            jobs.append((index, trial, trial_settings))
+        else:
+            reused[index] = row
+    if jobs:
+        (out / "combined.parquet").unlink(missing_ok=True)
+    try:
+        for index, row in reused.items():
+            finish(index, row)
+        if workers == 1 and scheduler is None:
+            _run_here(jobs, out, finish)
+        else:
+            _run_on_dask(jobs, out, finish, workers=workers, scheduler=scheduler)
+    except BaseException:
+        # The workers are gone (ours) or go on with what they run (a cluster's, whose tasks
+        # cannot be stopped: they finish all-or-nothing by themselves, so leave them be).
+        if scheduler is None:
+            for index, trial, _ in jobs:
+                if summary.rows[index] is None:
+                    _clear(out / trial.stem, keep_complete=True)
+        summary.write()
+        _clear_temporaries(out)
+        raise
+    _write_combined(out, summary)
+    summary.write()
+    return summary.frame()
+
+
+# --- the command line -------------------------------------------------------------------------
+
+
+def _number(text: str, *, low: float = -math.inf, strict: bool = False) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(value) or value < low or (strict and value == low):
+        bound = f"{'>' if strict else '>='} {low:g}" if math.isfinite(low) else "finite"
+        raise argparse.ArgumentTypeError(f"expected a number {bound}, got {text!r}")
+    return value
+
+
+def _cutoff(text: str) -> float | None:
+    return None if text.strip().lower() == "none" else _number(text, low=0.0, strict=True)
+
+
+def _workers(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {text!r}")
+    return value
+
+
+def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``inducedgait batch`` to a (sub)parser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The parser of the ``batch`` command; :func:`batch_command` reads what it parses.
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser(prog="inducedgait batch")
+    >>> add_batch_arguments(parser)
+    >>> arguments = parser.parse_args(["trials/*.csv", "--out", "results", "--workers", "2"])
+    >>> arguments.patterns, arguments.workers, arguments.cutoff
+    (['trials/*.csv'], 2, 6.0)
+    """
+    parser.add_argument(
+        "patterns",
+        metavar="PATTERN",
+        nargs="+",
+        help="trial files or glob patterns (quote them; ** for any depth of folders)",
+    )
+    parser.add_argument(
+        "--out", metavar="DIR", required=True, help="output folder: one subfolder per trial"
+    )
+    body = parser.add_mutually_exclusive_group()
+    body.add_argument("--model", metavar="MODEL.toml", help="segment parameters (DESIGN §2)")
+    body.add_argument(
+        "--body-mass",
+        metavar="KG",
+        type=lambda text: _number(text, low=0.0, strict=True),
+        help="scale Winter's (2009) table to this body mass and each trial's segment lengths",
+    )
+    parser.add_argument(
+        "--settings",
+        metavar="FILE",
+        help="per-trial settings (.csv with a 'trial' column, or .toml tables) keyed by file "
+        f"name: {', '.join(SETTINGS_KEYS)}; they override the options",
+    )
+    parser.add_argument(
+        "--cutoff",
+        metavar="HZ|none",
+        type=_cutoff,
+        default=6.0,
+        help="low-pass cutoff (default 6; 'none': points as given)",
+    )
+    parser.add_argument(
+        "--contact-threshold",
+        metavar="N",
+        type=lambda text: _number(text, low=0.0),
+        default=20.0,
+        help="vertical force above which the foot is pinned at the CoP (default 20)",
+    )
+    parser.add_argument(
+        "--belt-speed",
+        metavar="M/S",
+        type=_number,
+        help="treadmill belt speed for powers in the belt's frame (default: detected; 0: lab)",
+    )
+    parser.add_argument(
+        "--validate",
+        action="store_true",
+        help="also write each trial's validation.csv and validation_summary.csv",
+    )
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument(
+        "--workers",
+        metavar="N",
+        type=_workers,
+        default=1,
+        help="worker processes of a local Dask cluster (default 1: in this process)",
+    )
+    where.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on an existing Dask distributed cluster (e.g. tcp://host:8786)",
+    )
+
+
+class _Printer:
+    """Progress for people: a bar on a terminal, one line per trial otherwise."""
+
+    def __init__(self, bar: TextIO | None, lines: TextIO) -> None:
+        self.bar, self.lines = bar, lines
+        self.start = time.monotonic()
+        self.n_run = self.n_failed = 0
+        self.width = 0
+
+    def __call__(self, row: dict, n_done: int, n_trials: int) -> None:
+        self.n_failed += row["status"] == "failed"
+        self.n_run += not row["reused"]
+        if row["status"] == "failed":
+            what = f"failed {row['trial']}: {row['error']}"
+        elif row["reused"]:
+            what = f"unchanged {row['trial']}"
+        else:
+            what = f"ok {row['trial']} ({row['elapsed_total']:.2f} s)"
+        line = f"[{n_done:{len(str(n_trials))}}/{n_trials}] {what}"
+        if self.bar is None:
+            print(line, file=self.lines, flush=True)
+            return
+        if row["status"] == "failed":  # above the bar, so that it stays in view
+            print(f"\r{line:<{self.width}}", file=self.bar)
+        elapsed = time.monotonic() - self.start
+        rate = self.n_run / elapsed if elapsed > 0 else 0.0
+        left = (n_trials - n_done) / rate if rate > 0 else math.nan
+        filled = round(20 * n_done / n_trials)
+        eta = "--:--" if math.isnan(left) else f"{int(left) // 60:02d}:{int(left) % 60:02d}"
+        bar = (
+            f"[{'#' * filled}{'.' * (20 - filled)}] {n_done}/{n_trials} done, "
+            f"{self.n_failed} failed, {rate:.1f} trials/s, {eta} left"
+        )
+        self.width = max(self.width, len(bar))
+        print(f"\r{bar:<{self.width}}", end="", file=self.bar, flush=True)
+
+    def close(self) -> None:
+        if self.width:
+            print(file=self.bar, flush=True)
+
+
+def batch_command(arguments: argparse.Namespace) -> int:
+    """Run ``inducedgait batch`` from parsed arguments (:func:`add_batch_arguments`).
+
+    Parameters
+    ----------
+    arguments : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        0 when every trial is ``ok``, 1 when some failed (see ``summary.csv``), 2 on bad
+        input (after one line ``error: …`` on stderr), 130 when interrupted.
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser(prog="inducedgait batch")
+    >>> add_batch_arguments(parser)
+    >>> batch_command(parser.parse_args(["no-such-*.csv", "--out", "x", "--body-mass", "70"]))
+    2
+    """
+    printer = _Printer(sys.stderr if sys.stderr.isatty() else None, sys.stdout)
+    try:
+        trials = expand(arguments.patterns)
+        summary = run_batch(
+            trials,
+            arguments.out,
+            model=arguments.model,
+            body_mass=arguments.body_mass,
+            settings=arguments.settings,
+            cutoff=arguments.cutoff,
+            contact_threshold=arguments.contact_threshold,
+            belt_speed=arguments.belt_speed,
+            validate=arguments.validate,
+            workers=arguments.workers,
+            scheduler=arguments.scheduler,
+            progress=printer,
+        )
+    except InducedGaitError as error:
+        printer.close()
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        printer.close()
+        print(
+            f"interrupted after {printer.n_run} trials; nothing partial is left. Run the same "
+            "command again to do the rest.",
+            file=sys.stderr,
+        )
+        return 130
+    printer.close()
+    out = Path(arguments.out)
+    n_failed = int((summary["status"] == "failed").sum())
+    n_reused = int(summary["reused"].sum())
+    print(
+        f"{len(summary)} trials: {len(summary) - n_failed} ok ({n_reused} unchanged), "
+        f"{n_failed} failed"
+    )
+    print(f"wrote {out / 'summary.csv'}")
+    if (out / "combined.parquet").exists():
+        print(f"wrote {out / 'combined.parquet'}")
+    return 1 if n_failed else 0

@@ -1,0 +1,559 @@
+"""``inducedgait batch``: same numbers as ``analyze``, failure isolation, resuming, interrupting.
+
+The cluster tests start real Dask clusters of two worker processes (one shared by the module,
+given to the batch as an existing scheduler, and one that the batch starts itself).
+"""
+
+import argparse
+import importlib.util
+import logging
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from numpy.testing import assert_allclose
+
+from inducedgait import InputError, analyze, example_trial, tables
+from inducedgait.batch import (
+    HASH_FILE,
+    TrialSettings,
+    add_batch_arguments,
+    batch_command,
+    expand,
+    read_settings,
+    run_batch,
+    run_trial,
+)
+from inducedgait.io.results import write_tables_atomic
+from inducedgait.validation import validation_summary, validation_table
+
+HAS_DASK = importlib.util.find_spec("distributed") is not None
+HAS_PYARROW = importlib.util.find_spec("pyarrow") is not None
+needs_pyarrow = pytest.mark.skipif(
+    not HAS_PYARROW, reason="pyarrow is not installed (pip install -e '.[batch]')"
+)
+needs_dask = pytest.mark.skipif(
+    not (HAS_DASK and HAS_PYARROW),
+    reason="dask[distributed] or pyarrow is not installed (pip install -e '.[batch]')",
+)
+OUTPUTS = ("induced_accelerations.csv", "reactions.csv", "power.csv")
+
+
+def write_trials(folder: Path, n: int, *, stem: str = "squat") -> list[Path]:
+    """n short squats, each a little longer than the last (so every one differs)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for i in range(n):
+        path = folder / f"{stem}{i}.csv"
+        example_trial(duration=1.0 + 0.1 * i).to_csv(path, index=False)
+        paths.append(path)
+    return paths
+
+
+def write_walk(folder: Path) -> Path:
+    """A squat with a contact column: stance from frame 30 of every 80, swing (foot free) else.
+
+    Heel strikes lie midway between frames 29|30, 109|110, 189|190: at 0.295, 1.095, 1.895 s.
+    """
+    table = example_trial(duration=2.0)
+    table["contact"] = (np.arange(len(table)) % 80 >= 30).astype(int)
+    path = folder / "walk.csv"
+    table.to_csv(path, index=False)
+    return path
+
+
+def write_corrupt(folder: Path) -> Path:
+    """A trial table with a NaN knee position: the reader refuses it, naming column and frame."""
+    table = example_trial(duration=1.0)
+    table.loc[12, "knee_x"] = np.nan
+    path = folder / "corrupt.csv"
+    table.to_csv(path, index=False)
+    return path
+
+
+def expected_files(trial: Path, folder: Path, **options) -> Path:
+    """What ``inducedgait analyze`` writes for this trial, one trial at a time."""
+    write_tables_atomic(tables(analyze(trial, **options)), folder)
+    return folder
+
+
+def leftovers(out: Path) -> list[str]:
+    """Temporary files, and trial folders holding outputs without a hash file (incomplete)."""
+    found = [str(path) for path in out.rglob("*.tmp")]
+    for folder in (path for path in out.iterdir() if path.is_dir()):
+        if not (folder / HASH_FILE).exists() and any(folder.iterdir()):
+            found.append(f"{folder.name}/ has outputs but no hash")
+    return found
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A local Dask cluster of two worker processes that the batch reaches by its address."""
+    if not (HAS_DASK and HAS_PYARROW):
+        pytest.skip("dask[distributed] or pyarrow is not installed (pip install -e '.[batch]')")
+    from dask.distributed import Client, LocalCluster
+
+    with (
+        LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=":0",  # any free port: 8787 may be taken
+            silence_logs=logging.CRITICAL,
+        ) as local,
+        Client(local) as client,
+    ):
+        yield local.scheduler_address, client
+
+
+# --- finding trials and settings (no cluster) ---------------------------------------------------
+
+
+def test_expand_sorts_each_pattern_skips_folders_and_repeats(tmp_path):
+    for name in ("b.csv", "a.csv", "c.txt"):
+        (tmp_path / name).write_text("")
+    (tmp_path / "d.csv").mkdir()
+    found = expand([str(tmp_path / "*.txt"), str(tmp_path / "*.csv"), str(tmp_path / "a.csv")])
+    assert [path.name for path in found] == ["c.txt", "a.csv", "b.csv"]
+
+
+def test_expand_refuses_a_pattern_that_matches_nothing(tmp_path):
+    (tmp_path / "a.csv").write_text("")
+    with pytest.raises(InputError, match=r"no trial file matches .*\*\.trc"):
+        expand([str(tmp_path / "*.csv"), str(tmp_path / "*.trc")])
+
+
+def test_settings_tables_in_csv_and_toml_say_the_same(tmp_path):
+    (tmp_path / "s.csv").write_text(
+        "trial,body_mass,model,contralateral,belt_speed\n"
+        "walk01.csv,72.5,,left01.csv,1.2\n"
+        "walk02.csv,,models/s2.toml,,\n"
+    )
+    (tmp_path / "s.toml").write_text(
+        '["walk01.csv"]\nbody_mass = 72.5\ncontralateral = "left01.csv"\nbelt_speed = 1.2\n'
+        '["walk02.csv"]\nmodel = "models/s2.toml"\n'
+    )
+    expected = {
+        "walk01.csv": {
+            "body_mass": 72.5,
+            "contralateral": tmp_path / "left01.csv",
+            "belt_speed": 1.2,
+        },
+        "walk02.csv": {"model": tmp_path / "models" / "s2.toml"},
+    }
+    assert read_settings(tmp_path / "s.csv") == expected
+    assert read_settings(tmp_path / "s.toml") == expected
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "message"),
+    [
+        ("s.csv", "trial,bodymass\nwalk01.csv,70\n", "unknown column 'bodymass'"),
+        ("s.toml", '["walk01.csv"]\nside = "left"\n', "key walk01.csv.side: unknown setting"),
+        ("s.toml", '["walk01.csv"]\nbody_mass = -3\n', "positive number of kg"),
+        ("s.csv", "trial,body_mass\nwalk01.csv,heavy\n", "expected a number, got 'heavy'"),
+        ("s.csv", "trial,body_mass\nwalk01.csv,70\nwalk01.csv,71\n", "listed twice"),
+        ("s.csv", "trial,body_mass,model\nwalk01.csv,70,m.toml\n", "model or a body mass"),
+        ("s.toml", "body_mass = 70\n", "expected a table per trial"),
+        ("s.txt", "", "must be a .csv or .toml"),
+    ],
+)
+def test_bad_settings_tables_are_refused_naming_the_key(tmp_path, name, text, message):
+    (tmp_path / name).write_text(text)
+    with pytest.raises(InputError, match=message) as caught:
+        read_settings(tmp_path / name)
+    assert str(tmp_path / name) in str(caught.value)
+
+
+@needs_pyarrow
+def test_a_settings_entry_for_a_trial_not_given_stops_before_any_work(tmp_path):
+    trials = write_trials(tmp_path / "in", 1)
+    (tmp_path / "s.csv").write_text("trial,body_mass\nsquat0.csv,70\nsquat9.csv,80\n")
+    with pytest.raises(InputError, match=r"lists trial 'squat9\.csv', which no pattern matched"):
+        run_batch(trials, tmp_path / "out", body_mass=70.0, settings=tmp_path / "s.csv")
+    assert not (tmp_path / "out").exists()
+
+
+def test_two_trials_with_one_stem_are_refused(tmp_path):
+    first = write_trials(tmp_path / "a", 1)[0]
+    second = write_trials(tmp_path / "b", 1)[0]
+    with pytest.raises(InputError, match="would share the output folder squat0/"):
+        run_batch([first, second], tmp_path / "out", body_mass=70.0)
+
+
+# --- in this process (workers=1) ----------------------------------------------------------------
+
+
+@needs_pyarrow
+def test_per_trial_settings_override_the_defaults(tmp_path):
+    trials = write_trials(tmp_path / "in", 2)
+    (tmp_path / "s.toml").write_text('["squat1.csv"]\nbody_mass = 85.0\nbelt_speed = 0.5\n')
+    out = tmp_path / "out"
+    summary = run_batch(trials, out, body_mass=70.0, settings=tmp_path / "s.toml")
+    assert summary["body_mass"].tolist() == [70.0, 85.0]
+    for trial, options in zip(
+        trials, ({"body_mass": 70.0}, {"body_mass": 85.0, "belt_speed": 0.5}), strict=True
+    ):
+        folder = expected_files(trial, tmp_path / "expected" / trial.stem, **options)
+        for name in OUTPUTS:
+            assert (out / trial.stem / name).read_bytes() == (folder / name).read_bytes()
+
+
+@needs_pyarrow
+def test_the_combined_dataset_is_normalised_to_each_gait_cycle(tmp_path):
+    walk = write_walk(tmp_path)
+    squat = write_trials(tmp_path, 1)[0]
+    summary = run_batch([walk, squat], tmp_path / "out", body_mass=70.0)
+    assert summary["normalised_over"].tolist() == ["gait cycle", "whole trial"]
+    assert summary["n_cycles"].tolist() == [2, 0]
+    combined = pd.read_parquet(tmp_path / "out" / "combined.parquet")
+    assert list(combined.columns) == [
+        "trial",
+        "normalised_over",
+        "cycle",
+        "cycle_percent",
+        "source",
+        "quantity",
+        "item",
+        "value",
+    ]
+    for trial, (start, end), cycle in (
+        ("walk", (0.295, 1.095), 0),
+        ("walk", (1.095, 1.895), 1),
+        ("squat0", (0.0, 1.0), 0),
+    ):
+        result = analyze(tmp_path / f"{trial}.csv", body_mass=70.0)
+        sample = start + np.arange(101) / 100 * (end - start)
+        for quantity, item, values in (
+            ("ay", "hat", result.acceleration.sel(source="hip", segment="hat", component="y")),
+            (
+                "fx",
+                "ground",
+                result.reaction_force.sel(source="gravity", joint="ground").sel(component="x"),
+            ),
+            ("p_angular", "thigh", result.power_angular.sel(source="knee", segment="thigh")),
+        ):
+            rows = combined[
+                (combined.trial == trial)
+                & (combined.cycle == cycle)
+                & (combined.source == values.source.item())
+                & (combined.quantity == quantity)
+                & (combined["item"] == item)
+            ]
+            assert_allclose(rows.cycle_percent, np.arange(101.0), rtol=0, atol=1e-12)
+            # Linear interpolation both ways; only the rounding of the sample times differs.
+            assert_allclose(
+                rows.value, np.interp(sample, result.time, values), rtol=1e-12, atol=1e-9
+            )
+    sources = {"walk": 6, "squat0": 6}
+    cycles = {"walk": 2, "squat0": 1}
+    for trial, n_sources in sources.items():
+        # 101 samples × sources × (4 segments × 5 quantities + 4 joints × 2) per cycle.
+        n_rows = (combined.trial == trial).sum()
+        assert n_rows == 101 * n_sources * 28 * cycles[trial]
+
+
+@needs_pyarrow
+def test_validate_writes_the_checks_and_their_whole_trial_figures(tmp_path):
+    trial = write_walk(tmp_path)
+    summary = run_batch([trial], tmp_path / "out", body_mass=70.0, validate=True)
+    result = analyze(trial, body_mass=70.0)
+    expected = validation_summary(result, validation_table(result))
+    whole = expected[expected.part == "trial"].iloc[0]
+    for name in ("grf_rms_x", "grf_max_x", "grf_rms_y", "grf_max_y", "power_rms", "power_max"):
+        assert summary.loc[0, name] == whole[name]
+    for name in ("validation.csv", "validation_summary.csv"):
+        assert (tmp_path / "out" / trial.stem / name).is_file()
+
+
+@needs_pyarrow
+def test_a_rerun_redoes_only_what_changed_or_was_not_finished(tmp_path):
+    trials = write_trials(tmp_path / "in", 5)
+    out = tmp_path / "out"
+    first = run_batch(trials, out, body_mass=70.0)
+    assert first["reused"].tolist() == [False] * 5
+    (out / "squat1" / HASH_FILE).unlink()  # as if killed before the hash was written
+    example_trial(duration=3.0).to_csv(trials[2], index=False)  # new content, same name
+    (out / "squat3" / "reactions.csv").unlink()  # an output lost since
+    second = run_batch(trials, out, body_mass=70.0)
+    assert second["reused"].tolist() == [True, False, False, False, True]
+    assert second["n_frames"].tolist() == [101, 111, 301, 131, 141]
+    # A trial that went bad is failed, and its old outputs are gone.
+    write_corrupt(tmp_path).replace(trials[4])
+    third = run_batch(trials, out, body_mass=70.0)
+    assert third["status"].tolist() == ["ok"] * 4 + ["failed"]
+    assert not (out / "squat4").exists()
+    # A changed setting redoes them all, and outputs of the old settings go.
+    run_batch(trials[:1], out, body_mass=71.0, validate=True)
+    assert (out / "squat0" / "validation.csv").exists()
+    fourth = run_batch(trials[:4], out, body_mass=71.0)
+    assert fourth["reused"].tolist() == [False] * 4
+    assert pd.read_csv(out / "summary.csv")["body_mass"].tolist() == [71.0] * 4
+    assert not (out / "squat0" / "validation.csv").exists()
+
+
+def interrupt_writing(monkeypatch, at: int, error: BaseException) -> list[Path]:
+    """Make the at-th trial's parquet write raise, after its CSV files are in place."""
+    import inducedgait.batch
+
+    real = inducedgait.batch._write_parquet
+    calls = []
+
+    def interrupted(table, target):
+        calls.append(target)
+        if len(calls) == at:
+            raise error
+        real(table, target)
+
+    monkeypatch.setattr(inducedgait.batch, "_write_parquet", interrupted)
+    return calls
+
+
+@needs_pyarrow
+@pytest.mark.parametrize("error", [KeyboardInterrupt(), OSError(28, "No space left on device")])
+def test_a_trial_stopped_while_writing_leaves_nothing(tmp_path, monkeypatch, error):
+    trial = write_trials(tmp_path, 1)[0]
+    interrupt_writing(monkeypatch, 1, error)
+    if isinstance(error, KeyboardInterrupt):
+        with pytest.raises(KeyboardInterrupt):
+            run_trial(trial, TrialSettings(body_mass=70.0), tmp_path / "out")
+    else:
+        paths, row = run_trial(trial, TrialSettings(body_mass=70.0), tmp_path / "out")
+        assert (paths, row["status"]) == ([], "failed")
+        assert "No space left on device" in row["error"]
+    assert not (tmp_path / "out" / "squat0").exists()
+
+
+@needs_pyarrow
+def test_an_interrupted_batch_leaves_no_partial_trial_and_a_summary(tmp_path, monkeypatch):
+    trials = write_trials(tmp_path / "in", 4)
+    out = tmp_path / "out"
+    run_batch(trials, out, body_mass=70.0)
+    assert (out / "combined.parquet").exists()
+    # Again with another body mass, stopped while the third trial is being written.
+    interrupt_writing(monkeypatch, 3, KeyboardInterrupt())
+    with pytest.raises(KeyboardInterrupt):
+        run_batch(trials, out, body_mass=71.0)
+    assert leftovers(out) == []
+    assert not (out / "squat2").exists()
+    assert pd.read_csv(out / "summary.csv")["trial"].tolist() == ["squat0", "squat1"]
+    assert not (out / "combined.parquet").exists()  # it would mix the old and the new
+    monkeypatch.undo()
+    again = run_batch(trials, out, body_mass=71.0)
+    assert again["reused"].tolist() == [True, True, False, False]
+    assert (out / "combined.parquet").exists()
+
+
+@needs_pyarrow
+def test_an_interrupted_batch_removes_what_a_dead_worker_left(tmp_path, monkeypatch):
+    import inducedgait.batch
+
+    trials = write_trials(tmp_path / "in", 2)
+    out = tmp_path / "out"
+
+    def killed_while_writing(trial, settings, out):
+        # What a worker killed mid-write leaves: one table in place, one temporary file.
+        folder = Path(out) / Path(trial).stem
+        folder.mkdir(parents=True)
+        (folder / "power.csv").write_text("time\n")
+        (folder / ".reactions.csv.0123abcd.tmp").write_text("ti")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(inducedgait.batch, "run_trial", killed_while_writing)
+    with pytest.raises(KeyboardInterrupt):
+        run_batch(trials, out, body_mass=70.0)
+    assert leftovers(out) == []
+    assert not (out / "squat0").exists()
+
+
+# --- on a Dask cluster --------------------------------------------------------------------------
+
+
+@needs_dask
+def test_a_local_cluster_gives_the_numbers_of_analyze_and_isolates_a_bad_trial(tmp_path):
+    trials = write_trials(tmp_path / "in", 3)
+    trials.insert(1, write_corrupt(tmp_path / "in"))
+    out = tmp_path / "out"
+    summary = run_batch(trials, out, body_mass=70.0, workers=2)
+    assert summary["status"].tolist() == ["ok", "failed", "ok", "ok"]
+    error = summary.loc[1, "error"]
+    assert "corrupt.csv" in error
+    assert "knee_x" in error
+    assert summary.loc[[0, 2, 3], "error"].tolist() == ["", "", ""]
+    assert not (out / "corrupt").exists()
+    written = pd.read_csv(out / "summary.csv", keep_default_na=False)
+    assert written["status"].tolist() == summary["status"].tolist()
+    for trial in (t for t in trials if t.stem != "corrupt"):
+        folder = expected_files(trial, tmp_path / "expected" / trial.stem, body_mass=70.0)
+        for name in OUTPUTS:
+            assert (out / trial.stem / name).read_bytes() == (folder / name).read_bytes()
+    combined = pd.read_parquet(out / "combined.parquet")
+    assert sorted(combined.trial.unique()) == ["squat0", "squat1", "squat2"]
+
+
+@needs_dask
+def test_a_restarted_batch_redoes_only_the_unfinished_and_the_fixed(tmp_path, cluster):
+    address, _ = cluster
+    trials = write_trials(tmp_path / "in", 3)
+    corrupt = write_corrupt(tmp_path / "in")
+    trials.append(corrupt)
+    out = tmp_path / "out"
+    first = run_batch(trials, out, body_mass=70.0, scheduler=address)
+    assert first["status"].tolist() == ["ok", "ok", "ok", "failed"]
+    (out / "squat0" / HASH_FILE).unlink()
+    example_trial(duration=1.0).to_csv(corrupt, index=False)  # fixed
+    second = run_batch(trials, out, body_mass=70.0, scheduler=address)
+    assert second["status"].tolist() == ["ok"] * 4
+    assert second["reused"].tolist() == [False, True, True, False]
+    folder = expected_files(corrupt, tmp_path / "expected", body_mass=70.0)
+    assert (out / "corrupt" / "power.csv").read_bytes() == (folder / "power.csv").read_bytes()
+
+
+RUN_BATCH = """
+import argparse, sys
+from inducedgait.batch import add_batch_arguments, batch_command
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    add_batch_arguments(parser)
+    sys.exit(batch_command(parser.parse_args(sys.argv[1:])))
+"""
+
+
+@needs_dask
+def test_ctrl_c_stops_a_local_cluster_batch_with_one_line_and_nothing_partial(tmp_path):
+    write_trials(tmp_path / "in", 12)
+    out = tmp_path / "out"
+    (tmp_path / "run.py").write_text(RUN_BATCH)
+    words = [str(tmp_path / "in" / "*.csv"), "--out", str(out), "--body-mass", "70"]
+    process = subprocess.Popen(
+        [sys.executable, str(tmp_path / "run.py"), *words, "--workers", "2"],
+        start_new_session=True,  # its own process group, as a terminal's foreground job
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        deadline = time.monotonic() + 60.0
+        while len(list(out.glob(f"*/{HASH_FILE}"))) < 2 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        # Press Ctrl-C while a trial is being written, if one is caught at it within 5 s.
+        deadline = time.monotonic() + 5.0
+        while not list(out.rglob("*.tmp")) and time.monotonic() < deadline:
+            time.sleep(0.0005)
+        os.killpg(process.pid, signal.SIGINT)  # what Ctrl-C sends: to every process in the group
+        stdout, stderr = process.communicate(timeout=60)
+    finally:
+        process.kill()
+    assert process.returncode == 130
+    lines = stderr.splitlines()
+    assert len(lines) == 1, stderr  # no worker died with a traceback
+    assert lines[0].startswith("interrupted after "), stderr
+    assert all(line.startswith("[") for line in stdout.splitlines()), stdout
+    assert leftovers(out) == []
+    done = pd.read_csv(out / "summary.csv")["trial"].tolist()
+    again = run_batch(sorted((tmp_path / "in").glob("*.csv")), out, body_mass=70.0)
+    assert again["status"].tolist() == ["ok"] * 12
+    assert again.set_index("trial").loc[done, "reused"].all()
+
+
+@needs_dask
+def test_a_trial_whose_worker_dies_is_one_failed_row_and_redone_next_time(tmp_path):
+    import dask
+    from dask.distributed import Client, LocalCluster
+
+    trials = write_trials(tmp_path / "in", 8)
+    out = tmp_path / "out"
+    # No second chance on another worker: the trials that the killed worker held fail.
+    with (
+        dask.config.set({"distributed.scheduler.allowed-failures": 0}),
+        LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            dashboard_address=":0",
+            silence_logs=logging.CRITICAL,
+        ) as local,
+        Client(local) as client,
+    ):
+        pids = list(client.run(os.getpid).values())
+
+        def kill_workers(row, n_done, n_trials):
+            if n_done != 1:
+                return
+            # Kill both while a trial is being written, if one is caught at it within 5 s.
+            deadline = time.monotonic() + 5.0
+            while not list(out.rglob("*.tmp")) and time.monotonic() < deadline:
+                time.sleep(0.0005)
+            for pid in pids:
+                os.kill(pid, signal.SIGKILL)
+
+        summary = run_batch(
+            trials, out, body_mass=70.0, scheduler=local.scheduler_address, progress=kill_workers
+        )
+    failed = summary[summary.status == "failed"]
+    assert len(failed) >= 1
+    assert failed["error"].str.contains("KilledWorker").all()
+    assert leftovers(out) == []
+    again = run_batch(trials, out, body_mass=70.0)
+    assert again["status"].tolist() == ["ok"] * 8
+    assert (~again["reused"]).sum() == len(failed)
+
+
+# --- the command ----------------------------------------------------------------------------------
+
+
+def parse(*words: str) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog="inducedgait batch")
+    add_batch_arguments(parser)
+    return parser.parse_args(list(words))
+
+
+@needs_pyarrow
+def test_the_command_prints_a_line_per_trial_and_exits_1_on_a_failed_trial(tmp_path, capsys):
+    write_trials(tmp_path / "in", 2)
+    write_corrupt(tmp_path / "in")
+    status = batch_command(
+        parse(str(tmp_path / "in" / "*.csv"), "--out", str(tmp_path / "out"), "--body-mass", "70")
+    )
+    output = capsys.readouterr()
+    assert status == 1
+    assert output.err == ""
+    lines = output.out.splitlines()
+    assert lines[0].startswith("[1/3] failed corrupt: ")
+    assert lines[1].startswith("[2/3] ok squat0 (")
+    assert lines[3] == "3 trials: 2 ok (0 unchanged), 1 failed"
+
+
+@needs_pyarrow
+def test_the_command_exits_0_when_all_are_ok(tmp_path, capsys):
+    write_trials(tmp_path / "in", 2)
+    words = (str(tmp_path / "in" / "*.csv"), "--out", str(tmp_path / "out"), "--body-mass", "70")
+    assert batch_command(parse(*words)) == 0
+    assert batch_command(parse(*words)) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "[2/2] unchanged squat1" in lines
+    assert "2 trials: 2 ok (2 unchanged), 0 failed" in lines
+
+
+@pytest.mark.parametrize(
+    ("words", "message"),
+    [
+        (("nothing-*.csv", "--body-mass", "70"), "error: no trial file matches 'nothing-*.csv'"),
+        (("{trial}", "--settings", "{folder}/s.csv"), "error: {folder}/s.csv: cannot read"),
+    ],
+)
+def test_bad_input_to_the_command_is_one_line_and_exit_2(tmp_path, capsys, words, message):
+    trial = write_trials(tmp_path, 1)[0]
+    fill = {"trial": str(trial), "folder": str(tmp_path)}
+    arguments = parse(*(word.format(**fill) for word in words), "--out", str(tmp_path / "out"))
+    assert batch_command(arguments) == 2
+    output = capsys.readouterr()
+    assert output.out == ""
+    assert len(output.err.splitlines()) == 1
+    assert output.err.startswith(message.format(**fill))
+    assert not (tmp_path / "out").exists()
