@@ -107,3 +107,16 @@ def test_a_missing_force_column_names_it(trial):
     with pytest.raises(InputError) as info:
         analyze(trial, body_mass=70.0, muscles=(Muscle("vasti", {"knee": (0.04,)}, force="f"),))
     assert info.value.column == "f"
+
+
+def test_muscles_are_not_counted_twice_in_the_total(trial):
+    # They split the joint moments that are sources already: the total stays the motion.
+    plain = analyze(trial, body_mass=70.0)
+    with_muscles = analyze(trial, body_mass=70.0, muscles="soleus-gastrocnemius")
+    for name in VARIABLES:
+        assert_allclose(
+            with_muscles[name].sel(source="total"),
+            plain[name].sel(source="total"),
+            rtol=1e-12,
+            atol=1e-9,
+        )

@@ -69,6 +69,7 @@ def source_loads(
     omega: np.ndarray,
     moments: np.ndarray | None = None,
     external: dict[str, np.ndarray] | None = None,
+    parts: dict[str, np.ndarray] | None = None,
 ) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:
     """Right-hand sides of every source, laid out for :func:`solve` (sources and frames last).
 
@@ -86,12 +87,15 @@ def source_loads(
     external : dict of str to ndarray, optional
         Further sources: name -> load of shape (n_frames, n_segments, 3), the force (x, y) and
         moment about the CoM applied to each segment. Units: N, N m.
+    parts : dict of str to ndarray, optional
+        Sources that are parts of the others (e.g. muscles sharing a joint moment), loads as
+        in ``external``: solved, but not added into ``total``. Units: N, N m.
 
     Returns
     -------
     sources : tuple of str
-        ``gravity, velocity``, the joints, the external names, and ``total``: the sum of the
-        others, solved as one more right-hand side.
+        ``gravity, velocity``, the joints, the external names, the parts, and ``total``: the
+        sum of all but the parts, solved as one more right-hand side.
     load : ndarray, shape (n_segments, 3, n_sources, n_frames)
         Applied force (x, y) and moment about the CoM. Units: N, N m.
     gamma : ndarray, shape (n_rows, n_sources, n_frames)
@@ -117,8 +121,9 @@ def source_loads(
     """
     n_frames, n_segments = omega.shape
     external = external or {}
+    parts = parts or {}
     joints = [joint.name for joint in model.joints] if moments is not None else []
-    sources = ("gravity", "velocity", *joints, *external, "total")
+    sources = ("gravity", "velocity", *joints, *external, *parts, "total")
     load = np.zeros((n_segments, 3, len(sources), n_frames))
     gamma = np.zeros((constraint.segment.shape[0], len(sources), n_frames))
     mass = np.array([segment.mass for segment in model.segments])
@@ -128,10 +133,11 @@ def source_loads(
     for i, joint in enumerate(model.joints if moments is not None else ()):
         load[index[joint.distal], 2, 2 + i] += moments[:, i]
         load[index[joint.proximal], 2, 2 + i] -= moments[:, i]
-    for i, extra in enumerate(external.values()):
+    for i, extra in enumerate([*external.values(), *parts.values()]):
         load[:, :, 2 + len(joints) + i] = extra.transpose(1, 2, 0)
-    load[:, :, -1] = load[:, :, :-1].sum(axis=2)
-    gamma[:, -1] = gamma[:, :-1].sum(axis=1)
+    summed = 2 + len(joints) + len(external)
+    load[:, :, -1] = load[:, :, :summed].sum(axis=2)
+    gamma[:, -1] = gamma[:, :summed].sum(axis=1)
     return sources, load, gamma
 
 
@@ -323,6 +329,7 @@ def induced_accelerations(
     contact_active: np.ndarray,
     moments: np.ndarray | None = None,
     external: dict[str, np.ndarray] | None = None,
+    parts: dict[str, np.ndarray] | None = None,
 ) -> Induced:
     """Compute what gravity, velocity, each joint moment and each load induce, alone and together.
 
@@ -345,6 +352,9 @@ def induced_accelerations(
         Units: N m.
     external : dict of str to ndarray, optional
         Further sources, see :func:`source_loads`. Units: N, N m.
+    parts : dict of str to ndarray, optional
+        Sources that split others (muscles), not in ``total``; see :func:`source_loads`.
+        Units: N, N m.
 
     Returns
     -------
@@ -373,7 +383,7 @@ def induced_accelerations(
     ('gravity', 'velocity', 'total')
     """
     constraint = constraints(model, com, joint_position, contact_position, contact_active)
-    sources, load, gamma = source_loads(model, constraint, omega, moments, external)
+    sources, load, gamma = source_loads(model, constraint, omega, moments, external, parts)
     linear, angular, rows = _solve_in_place(model, constraint, load, gamma)
     # Rows back to named reactions: (x, y) forces and rotational moments. Without a weld the
     # rows are (x, y) pairs in owner order already, and the forces are a view of them.

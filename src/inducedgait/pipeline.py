@@ -530,14 +530,16 @@ def analyze(
     if model_kind == "one-leg":
         kinematics = leg.kinematics
         body, contact_position, active = leg.contact_model(contact)
+    # Muscles split the joint moments: sources of their own, not added into the total again.
+    parts = {}
     if muscles is not None:
-        external |= _muscle_loads(leg, body, kinematics, moments, muscles, per_unit, notes)
+        parts = _muscle_loads(leg, body, kinematics, moments, muscles, per_unit, notes)
     if per_unit and moments is not None:
         moments = np.ones_like(moments)
         notes.append("per unit: joint-moment sources per N m, muscle sources per N of force")
     k = kinematics
     induced = induced_accelerations(
-        body, k.com, k.omega, k.joint_position, contact_position, active, moments, external
+        body, k.com, k.omega, k.joint_position, contact_position, active, moments, external, parts
     )
     if contact != "cop":
         notes.append(f"contact model: {contact} (not the CoP pin)")
