@@ -62,8 +62,12 @@ def test_analyze_writes_the_same_numbers_as_the_api(trial_file, tmp_path):
 def test_demo_writes_its_tables(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path / "demo")]) == 0
     written = {p.name for p in (tmp_path / "demo").iterdir()}
-    assert {*OUTPUTS, "example_trial.csv", "report.html", "stick.png", "power.svg"} <= written
-    assert "synthetic" in capsys.readouterr().out
+    expected = {*ANALYZE_OUTPUTS, "walk_right.csv", "walk_left.csv", "report.html", "stick.png"}
+    assert expected <= written
+    printed = capsys.readouterr().out
+    assert "synthetic walk" in printed and "contralateral" in printed
+    sources = set(pd.read_csv(tmp_path / "demo" / "power.csv").source)
+    assert {"soleus", "gastrocnemius", "contralateral", "total"} <= sources
 
 
 def test_report_and_analyze_report_write_the_page(trial_file, tmp_path):

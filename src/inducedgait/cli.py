@@ -20,9 +20,9 @@ import pandas as pd
 from .batch import add_batch_arguments, batch_command
 from .errors import InducedGaitError, InputError
 from .io.c3d import read_c3d
-from .io.example import EXAMPLE_BODY_MASS, example_trial
 from .io.opensim import read_trc_trial
 from .io.results import write_tables_atomic
+from .io.walking import WALKING_BODY_MASS, walking_trials
 from .pipeline import (
     CONTACT_MODELS,
     MODEL_KINDS,
@@ -216,8 +216,9 @@ def _parser() -> argparse.ArgumentParser:
     demo_parser = commands.add_parser(
         "demo",
         help="analyse the built-in synthetic example trial",
-        description="Write the synthetic example trial that the package generates "
-        "(example_trial.csv), analyse it, and write the result tables and report.html beside it.",
+        description="Write the synthetic walking trial that the package generates "
+        "(walk_right.csv, walk_left.csv), analyse the right leg with the left as "
+        "contralateral, and write the result tables and report.html beside them.",
     )
     demo_parser.add_argument(
         "--out", metavar="DIR", default="inducedgait-demo", help="output folder"
@@ -267,14 +268,18 @@ def _read(arguments: argparse.Namespace, side: str):
 def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str], tuple | None]:
     """The tables to write, the notes and lines to print, and what to report, for a command."""
     if arguments.command == "demo":
-        trial = example_trial()
-        result = analyze(trial, body_mass=EXAMPLE_BODY_MASS)
-        result.attrs["trial"] = "example_trial.csv (synthetic, see README)"
+        right, left = walking_trials()
+        result = analyze(
+            right, body_mass=WALKING_BODY_MASS, contralateral=left, muscles="soleus-gastrocnemius"
+        )
+        result.attrs["trial"] = "walk_right.csv (synthetic walking, see README)"
         summary = [
-            f"analysed the synthetic example (a one-leg squat, see README): {_sources(result)}"
+            "analysed the synthetic walk (right leg, the left as contralateral, the paper's "
+            f"soleus and gastrocnemius; see README): {_sources(result)}"
         ]
-        written = {"example_trial.csv": trial, **tables(result)}
-        return written, result.attrs["notes"], summary, (result, _checked(result), None)
+        written = {"walk_right.csv": right, "walk_left.csv": left, **tables(result)}
+        written["work.csv"] = work_table(result)
+        return written, result.attrs["notes"], summary, (result, _checked(result), "soleus")
     trial = _read(arguments, arguments.side)
     if arguments.command == "inverse":
         result = inverse(trial, arguments.model, **_options(arguments))
