@@ -118,3 +118,14 @@ def test_check_names_missing_columns(result):
         grf_check_figure(table)
     with pytest.raises(InputError, match="got list"):
         grf_check_figure([1, 2])
+
+
+def test_muscles_are_left_out_of_the_default_sum():
+    import inducedgait
+
+    result = inducedgait.analyze(
+        inducedgait.example_trial(), body_mass=70.0, muscles="soleus-gastrocnemius"
+    )
+    figure = grf_figure(result)
+    drawn = {line.get_gid() for axes in figure.axes for line in axes.get_lines()}
+    assert "source:soleus" not in drawn and "source:ankle" in drawn

@@ -568,6 +568,8 @@ def analyze(
     result.attrs["contact_model"] = contact
     result.attrs["model_kind"] = model_kind
     result.attrs["per_unit"] = int(per_unit)
+    # Sources that split others (muscles): not added into the total.
+    result.attrs["parts"] = list(parts)
     # Per unit, the sources no longer add up to the motion: there is no total.
     return result.drop_sel(source="total") if per_unit else result
 

@@ -54,8 +54,9 @@ def grf_figure(result: xr.Dataset, sources: str | Sequence[str] | None = None) -
     result : xarray.Dataset
         From :func:`~inducedgait.analyze`. Not modified.
     sources : str or sequence of str, optional
-        The contributions to draw; by default every source but ``total``. The ``total`` (their
-        sum, the model's ground reaction) is always drawn when the result has it.
+        The contributions to draw; by default every source but ``total`` and the muscles
+        (``attrs["parts"]``: they split joint moments drawn already). The ``total`` (the sum,
+        the model's ground reaction) is always drawn when the result has it.
 
     Returns
     -------
@@ -84,7 +85,9 @@ def grf_figure(result: xr.Dataset, sources: str | Sequence[str] | None = None) -
     ['vertical GRF (N)', 'horizontal GRF (N)']
     """
     ground = _ground(result)
-    names = [s for s in _check_sources(result, sources) if s != "total"]
+    # By default the sources that add up to the total: muscles split joint moments (parts).
+    parts = set(result.attrs.get("parts", [])) if sources is None else set()
+    names = [s for s in _check_sources(result, sources) if s != "total" and s not in parts]
     has_total = "total" in result.source.values
     colors = source_colors(result.source.values)
     time = result.time.values
