@@ -7,7 +7,7 @@ the two-legged generalized-coordinate oracle (``tests/oracle_bilateral.py``, Kan
 
 import numpy as np
 import pytest
-from numpy.testing import assert_allclose, assert_array_less
+from numpy.testing import assert_allclose, assert_array_equal, assert_array_less
 
 from inducedgait import InputError, analyze
 from inducedgait.events import stance_events
@@ -138,7 +138,7 @@ def test_tables_follow_the_schema(trials):
     for table in trials:
         swing = table["grf_y"] == 0
         assert_allclose(table.loc[swing, ["grf_x", "grf_y"]], 0.0, atol=0)
-        assert table.loc[swing, ["cop_x", "cop_y"]].isna().all().all()
+        assert_array_equal(table.loc[swing, ["cop_x", "cop_y"]].isna(), True)
         assert_allclose(table.loc[~swing, "cop_y"], 0.0, atol=0)
         load_trial(table)  # passes the reader's checks
     with pytest.raises(InputError, match="strides"):
@@ -211,20 +211,21 @@ def test_the_closed_form_derivatives_match_finite_differences(time):
     for name, (position, velocity, acceleration) in exact.items():
         x = {k: shifted[k][name][0] for k in shifted} | {0: position}
         # Richardson's extrapolation of central differences (steps h and 2h) cancels their h²
-        # term; the rest is O(h⁴ x⁽⁵⁾ / 30), O(h⁴ x⁽⁶⁾ / 90) within a piece -- measured up to
-        # 1.5e-8 m/s at the swing foot, where x⁽⁵⁾ reaches ~5e9 m/s⁵ -- and round-off,
-        # eps |x| / h (< 1e-11 m/s) and 5 eps |x| / h² (< 2e-7 m/s², |x| < 3 m).
+        # term; within a piece the rest, O(h⁴ x⁽⁵⁾), is below 1e-9 m/s, and the round-off of
+        # 5 eps |x| / h² is up to 3e-7 m/s² (|x| < 3 m). Measured: 7.7e-10 m/s, 8.4e-7 m/s².
         first = (8 * (x[1] - x[-1]) - (x[2] - x[-2])) / (12 * h)
         second = (16 * (x[1] + x[-1]) - (x[2] + x[-2]) - 30 * x[0]) / (12 * h**2)
-        assert_allclose(first, velocity, rtol=0, atol=5e-8, err_msg=name)
-        assert_allclose(second, acceleration, rtol=0, atol=1e-6, err_msg=name)
+        assert_allclose(first, velocity, rtol=0, atol=5e-9, err_msg=name)
+        assert_allclose(second, acceleration, rtol=0, atol=2e-6, err_msg=name)
     step = 1e-9
-    before, after = points(knots - step), points(knots + step)
+    before, at, after = points(knots - step), points(knots), points(knots + step)
     for name in exact:
         for k in (0, 1, 2):
-            # Continuous up to the acceleration: the change over 2e-9 s is the jerk (< 1e5 m/s³
-            # at the swing foot) times 2e-9 s, plus round-off.
-            assert_allclose(after[name][k], before[name][k], rtol=0, atol=1e-3 if k == 2 else 1e-6)
+            assert_allclose(at[name][k], before[name][k], rtol=0, atol=(1e-7, 1e-6, 1e-4)[k])
+            # Continuous up to the acceleration: over 2e-9 s it changes by the jerk (< 2e4 m/s³,
+            # at the swing foot) times 2e-9 s, 4e-5 m/s² (measured 1.9e-5); a step would be
+            # of the order of the accelerations, m/s².
+            assert_allclose(after[name][k], before[name][k], rtol=0, atol=(1e-7, 1e-6, 1e-4)[k])
 
 
 def test_the_ground_reaction_is_the_whole_body_momentum_rate(trials, time):
@@ -283,15 +284,19 @@ def test_cycle_stance_double_support_and_speed(trials, time):
     assert_allclose(strikes[np.isfinite(strikes)], [0.0, PERIOD], atol=1e-9)
     assert_allclose(offs[0], TOE_OFF * PERIOD, atol=1e-9)
     left_strikes, left_offs = events["left"]
-    assert_allclose(
-        left_strikes[np.isfinite(left_strikes)], [0.5 * PERIOD, 1.5 * PERIOD], atol=1e-9
-    )
+    left_strikes = left_strikes[np.isfinite(left_strikes)]  # the first stance began before t = 0
+    assert_allclose(left_strikes, [0.5 * PERIOD, 1.5 * PERIOD], atol=1e-9)
     assert_allclose(left_offs[0], (TOE_OFF - 0.5) * PERIOD, atol=1e-9)  # first double support
-    assert_allclose([TOE_OFF, FOOT_FLAT, TOE_OFF - OTHER_STRIKE], [0.6, 0.1, 0.1])
+    # Stance 0.66 of 1.1 s (60 %); double supports 0 ... 0.11 and 0.55 ... 0.66 s (10 % each).
+    assert_allclose(
+        [offs[0] / PERIOD, left_offs[0] / PERIOD, (offs[0] - left_strikes[0]) / PERIOD],
+        [0.6, 0.1, 0.1],
+        atol=1e-8,
+    )
     speed = (right["hip_x"].iloc[110] - right["hip_x"].iloc[0]) / PERIOD
     assert_allclose(speed, STRIDE / PERIOD, rtol=1e-12)
     assert_allclose(speed, 1.2, rtol=1e-12)
-    assert np.all(np.diff(right["hip_x"]) > 0)  # over ground, forwards
+    assert_array_less(0.0, np.diff(right["hip_x"]))  # over ground, forwards
 
 
 def oracle_chain():
@@ -388,9 +393,7 @@ def phase_masks(time, suffix=""):
 
 
 @pytest.mark.parametrize("model_kind", ["bilateral", "one-leg"])
-def test_analyze_reproduces_the_prescribed_accelerations_where_its_contact_holds(
-    model_kind, record_property
-):
+def test_analyze_reproduces_the_prescribed_accelerations_where_its_contact_holds(model_kind):
     """The induced ``total`` of :func:`analyze` (``cutoff=None``) against the exact
     accelerations, phase by phase, at 100 Hz and at 1 kHz.
 
@@ -400,7 +403,7 @@ def test_analyze_reproduces_the_prescribed_accelerations_where_its_contact_holds
     or swinging. There only the analysis's differentiation of the sampled positions (a quintic
     spline) separates the two, an error that falls with the frame interval. Elsewhere the
     pinned foot turns about a pivot off its CoP: an error of the model, which does not fall
-    with the interval; it is recorded (``record_property``), bounded only against a blow-up.
+    with the interval; it is printed (``pytest -rP`` shows it), bounded only against a blow-up.
     """
     figures = {}
     for rate in (100.0, 1000.0):
@@ -429,11 +432,10 @@ def test_analyze_reproduces_the_prescribed_accelerations_where_its_contact_holds
                 if where.any():
                     key = f"{rate:g} Hz, {label}, contact {part}"
                     figures[key] = (linear[where], angular[where])
-                    record_property(
-                        key,
-                        f"|a| max {linear[where].max():.3f} median {np.median(linear[where]):.4f}"
-                        f" m/s²; |alpha| max {angular[where].max():.2f} median"
-                        f" {np.median(angular[where]):.3f} rad/s²",
+                    print(
+                        f"{model_kind}, {key}: |a| max {linear[where].max():.3f} median"
+                        f" {np.median(linear[where]):.4f} m/s²; |alpha| max"
+                        f" {angular[where].max():.2f} median {np.median(angular[where]):.3f} rad/s²"
                     )
         # A blow-up guard, not a figure: measured at most 4.1 m/s² and 49 rad/s² (at 100 Hz,
         # the spline next to toe off) against accelerations of tens of m/s², 100s of rad/s².
@@ -445,7 +447,7 @@ def test_analyze_reproduces_the_prescribed_accelerations_where_its_contact_holds
     linear, angular = (np.concatenate(parts) for parts in zip(*holds, strict=True))
     # At 1 kHz, where the contact holds, the total is the prescribed motion but for the spline
     # differentiation, largest next to the C2 knots (jerk steps) of the swing foot: measured
-    # median 2e-6 m/s², 90th percentile 0.014 m/s², max 0.44 m/s² (5.3 rad/s²).
+    # median 2e-7 m/s², 90th percentile 0.014 m/s², max 0.44 m/s² (5.3 rad/s²).
     assert_allclose(np.median(linear), 0.0, atol=1e-4)
     assert_allclose(np.median(angular), 0.0, atol=1e-3)
     assert_array_less(np.percentile(linear, 90), 0.05)
