@@ -196,8 +196,13 @@ def constraints(
     sign = np.zeros((len(segment), 2, n_frames))
     sign[:n_joint_rows, 0], sign[:n_joint_rows, 1] = 1.0, -1.0
     sign[n_joint_rows:, 0] = active[n_joint_rows:]
-    point = np.concatenate([joint_position, contact_position], axis=1).transpose(1, 2, 0)
-    lever = point[point_of_row][:, None] - com.transpose(1, 2, 0)[segment_array]
+    # Frames last and contiguous before gathering: strided gathers cost more than the copy.
+    point = np.ascontiguousarray(
+        np.concatenate([joint_position, contact_position], axis=1).transpose(1, 2, 0)
+    )
+    lever = (
+        point[point_of_row][:, None] - np.ascontiguousarray(com.transpose(1, 2, 0))[segment_array]
+    )
     component_array = np.array(component, dtype=int)
     lever[component_array == ROTATION] = 0.0
     return Constraints(
@@ -235,7 +240,7 @@ def velocity_terms(constraint: Constraints, omega: np.ndarray) -> np.ndarray:
     >>> velocity_terms(c, np.array([[2.0, 1.0, 0.0, 0.0]]))[:2, 0].tolist()  # ankle: 1² - 2²
     [-3.0, -3.0]
     """
-    weight = constraint.sign * (omega.T**2)[constraint.segment]
+    weight = constraint.sign * (np.ascontiguousarray(omega.T) ** 2)[constraint.segment]
     axis = np.minimum(constraint.component, Y)
     lever = constraint.lever[np.arange(axis.size), :, axis]
     return np.einsum("ref,ref->rf", weight, lever)
