@@ -21,6 +21,7 @@ RANK = {
     "report": 5,
     "cli": 6,
     "batch": 6,
+    "arguments": 6,
 }
 THIRD_PARTY_OF_CORE = {"numpy", "scipy"}
 

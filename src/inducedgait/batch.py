@@ -66,6 +66,7 @@ from typing import Any, TextIO
 import numpy as np
 import pandas as pd
 
+from .arguments import cutoff, finite, non_negative, positive, positive_whole
 from .errors import InducedGaitError, InputError
 from .io.results import write_csv_atomic, write_tables_atomic
 from .pipeline import analyze, tables
@@ -1029,31 +1030,6 @@ def run_batch(
 # --- the command line -------------------------------------------------------------------------
 
 
-def _number(text: str, *, low: float = -math.inf, strict: bool = False) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(value) or value < low or (strict and value == low):
-        bound = f"{'>' if strict else '>='} {low:g}" if math.isfinite(low) else "finite"
-        raise argparse.ArgumentTypeError(f"expected a number {bound}, got {text!r}")
-    return value
-
-
-def _cutoff(text: str) -> float | None:
-    return None if text.strip().lower() == "none" else _number(text, low=0.0, strict=True)
-
-
-def _workers(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected a positive whole number, got {text!r}")
-    return value
-
-
 def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``inducedgait batch`` to a (sub)parser.
 
@@ -1084,7 +1060,7 @@ def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
     body.add_argument(
         "--body-mass",
         metavar="KG",
-        type=lambda text: _number(text, low=0.0, strict=True),
+        type=positive,
         help="scale Winter's (2009) table to this body mass and each trial's segment lengths",
     )
     parser.add_argument(
@@ -1096,21 +1072,21 @@ def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--cutoff",
         metavar="HZ|none",
-        type=_cutoff,
+        type=cutoff,
         default=6.0,
         help="low-pass cutoff (default 6; 'none': points as given)",
     )
     parser.add_argument(
         "--contact-threshold",
         metavar="N",
-        type=lambda text: _number(text, low=0.0),
+        type=non_negative,
         default=20.0,
         help="vertical force above which the foot is pinned at the CoP (default 20)",
     )
     parser.add_argument(
         "--belt-speed",
         metavar="M/S",
-        type=_number,
+        type=finite,
         help="treadmill belt speed for powers in the belt's frame (default: detected; 0: lab)",
     )
     parser.add_argument(
@@ -1122,7 +1098,7 @@ def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
     where.add_argument(
         "--workers",
         metavar="N",
-        type=_workers,
+        type=positive_whole,
         default=1,
         help="worker processes of a local Dask cluster (default 1: in this process)",
     )

@@ -9,14 +9,14 @@ from __future__ import annotations
 
 import argparse
 import logging
-import math
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
 import pandas as pd
 
+from .arguments import cutoff, finite, non_negative, positive
 from .batch import add_batch_arguments, batch_command
 from .errors import InducedGaitError, InputError
 from .io.c3d import read_c3d
@@ -48,32 +48,6 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"error: {message} (see {self.prog} --help)\n")
 
 
-def _number_of(kind: str, accept: Callable[[float], bool]) -> Callable[[str], float]:
-    """An argparse type: a finite number that ``accept`` takes, else a one-line error."""
-
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected {kind}, got {text!r}") from None
-        if not (math.isfinite(value) and accept(value)):
-            raise argparse.ArgumentTypeError(f"expected {kind}, got {text!r}")
-        return value
-
-    return parse
-
-
-_positive = _number_of("a positive number", lambda value: value > 0)
-_non_negative = _number_of("a number >= 0", lambda value: value >= 0)
-_number = _number_of("a finite number", lambda value: True)
-
-
-def _cutoff(text: str) -> float | None:
-    if text.strip().lower() == "none":
-        return None
-    return _number_of("a positive frequency in Hz or 'none'", lambda value: value > 0)(text)
-
-
 def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
     parser.add_argument(
         "trial", metavar="TRIAL", help="trial table (.csv, DESIGN §2), or a .c3d or .trc file"
@@ -95,13 +69,13 @@ def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
     body.add_argument(
         "--body-mass",
         metavar="KG",
-        type=_positive,
+        type=positive,
         help="scale Winter's (2009) table to this body mass and the trial's segment lengths",
     )
     parser.add_argument(
         "--cutoff",
         metavar="HZ|none",
-        type=_cutoff,
+        type=cutoff,
         default=6.0,
         help="low-pass cutoff of the 4th-order zero-lag Butterworth filter (default 6; "
         "'none': points as given)",
@@ -109,12 +83,12 @@ def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
     parser.add_argument(
         "--contact-threshold",
         metavar="N",
-        type=_non_negative,
+        type=non_negative,
         default=20.0,
         help="vertical force above which the foot is pinned at the CoP (default 20)",
     )
-    parser.add_argument("--start", metavar="S", type=_number, help="analyse from this time on")
-    parser.add_argument("--end", metavar="S", type=_number, help="analyse up to this time")
+    parser.add_argument("--start", metavar="S", type=finite, help="analyse from this time on")
+    parser.add_argument("--end", metavar="S", type=finite, help="analyse up to this time")
     parser.add_argument("--out", metavar="DIR", default=out, help=f"output folder (default {out})")
 
 
@@ -154,7 +128,7 @@ def _add_leg_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--belt-speed",
         metavar="M/S",
-        type=_number,
+        type=finite,
         help="treadmill belt speed for powers in the belt's frame (default: detected; 0: lab)",
     )
 
