@@ -15,6 +15,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from numpy.testing import assert_array_equal
 
 from inducedgait.errors import InputError
@@ -173,9 +175,22 @@ def test_failure_of_a_single_file_leaves_nothing(
 
 def test_bug_while_writing_propagates_and_leaves_nothing(tmp_path: Path) -> None:
     tables = _tables()
-    tables["power.csv"] = _Broken(tables["power.csv"])
+    # float32 is a column kind that pandas writes, so _Broken.to_csv is called.
+    tables["power.csv"] = _Broken(tables["power.csv"].astype({"p_linear": np.float32}))
     with pytest.raises(RuntimeError, match="bug while writing"):
         write_tables_atomic(tables, tmp_path / "out")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_bug_while_formatting_propagates_and_leaves_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def broken(frame: pd.DataFrame) -> str:
+        raise RuntimeError("bug while formatting")
+
+    monkeypatch.setattr(results, "_csv_text", broken)
+    with pytest.raises(RuntimeError, match="bug while formatting"):
+        write_tables_atomic(_tables(), tmp_path / "out")
     assert list(tmp_path.iterdir()) == []
 
 
@@ -245,3 +260,93 @@ def test_table_name_must_be_a_plain_file_name(tmp_path: Path, name: str) -> None
 def test_table_must_be_a_dataframe(tmp_path: Path) -> None:
     with pytest.raises(TypeError, match=r"table 'power\.csv' is dict, not a DataFrame"):
         write_tables_atomic({"power.csv": {"time": [0.0]}}, tmp_path)  # type: ignore[dict-item]
+
+
+# --- the text: exactly pandas' ----------------------------------------------------------------
+
+_LABELS = st.text(st.characters(codec="utf-8", exclude_categories=("Cs",)), max_size=6)
+_FLOATS = st.floats(allow_nan=True, allow_infinity=True, allow_subnormal=True)
+
+
+@st.composite
+def _frames(draw: st.DrawFn) -> pd.DataFrame:
+    """Tables of every column kind the fast writer formats, and some it leaves to pandas."""
+    n_rows = draw(st.integers(0, 12))
+    kinds = draw(
+        st.lists(
+            st.sampled_from(
+                [
+                    "float",
+                    "repeated float",
+                    "int",
+                    "bool",
+                    "object",
+                    "string",
+                    "category",
+                    "float32",
+                    "mixed",
+                ]
+            ),
+            min_size=1,
+            max_size=5,
+        )
+    )
+    columns: dict[str, Any] = {}
+    for i, kind in enumerate(kinds):
+        name = draw(_LABELS) + str(i)
+        if kind == "float":
+            values: Any = draw(st.lists(_FLOATS, min_size=n_rows, max_size=n_rows))
+        elif kind == "repeated float":
+            values = draw(
+                st.lists(
+                    st.sampled_from([0.0, -0.0, 0.1, np.nan]), min_size=n_rows, max_size=n_rows
+                )
+            )
+        elif kind == "int":
+            values = draw(
+                st.lists(st.integers(-(2**63), 2**63 - 1), min_size=n_rows, max_size=n_rows)
+            )
+        elif kind == "bool":
+            values = draw(st.lists(st.booleans(), min_size=n_rows, max_size=n_rows))
+        elif kind == "float32":
+            values = np.array(
+                draw(st.lists(st.floats(width=32), min_size=n_rows, max_size=n_rows)),
+                dtype=np.float32,
+            )
+        elif kind == "mixed":
+            values = pd.Series(
+                draw(st.lists(st.one_of(_LABELS, st.integers()), min_size=n_rows, max_size=n_rows)),
+                dtype=object,
+            )
+        else:
+            labels = draw(st.lists(st.one_of(_LABELS, st.none()), min_size=n_rows, max_size=n_rows))
+            dtype = {"object": object, "string": "string", "category": "category"}[kind]
+            values = pd.Series(labels, dtype=dtype)
+        columns[name] = values
+    return pd.DataFrame(columns)
+
+
+@settings(max_examples=300, deadline=None)
+@given(table=_frames())
+def test_text_is_that_of_pandas(
+    table: pd.DataFrame, tmp_path_factory: pytest.TempPathFactory
+) -> None:
+    path = tmp_path_factory.mktemp("text") / "table.csv"
+    write_csv_atomic(table, path)
+    assert path.read_bytes() == table.to_csv(index=False, lineterminator="\n").encode()
+
+
+def test_result_tables_take_the_fast_path(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from inducedgait import analyze, example_trial, tables
+
+    frames = tables(analyze(example_trial(duration=0.5), body_mass=70.0))
+    expected = {
+        name: frame.to_csv(index=False, lineterminator="\n") for name, frame in frames.items()
+    }
+
+    def refuse(*args: Any, **kwargs: Any) -> None:
+        raise AssertionError("pandas wrote a result table")
+
+    monkeypatch.setattr(pd.DataFrame, "to_csv", refuse)
+    write_tables_atomic(frames, tmp_path)
+    assert {name: (tmp_path / name).read_text() for name in frames} == expected

@@ -5,17 +5,25 @@ to disk, and is renamed into place with :func:`os.replace`, which on one file sy
 happens completely or not at all. :func:`write_tables_atomic` renames only once every table of
 a set was written, so a run that fails while writing leaves the folder as it was.
 
-Floats are written in Python's shortest round-trip form (pandas' default), so reading a table
-back with :func:`pandas.read_csv` gives exactly the numbers written.
+The text is exactly what ``DataFrame.to_csv(index=False, lineterminator="\\n")`` writes:
+floats in Python's shortest round-trip form, so reading a table back with
+:func:`pandas.read_csv` gives exactly the numbers written; missing values as empty fields;
+labels quoted by the :mod:`csv` module where they need it. Tables of the usual column kinds
+(float64, integers, booleans, strings, categories) are formatted here, several times faster
+than pandas, by formatting each distinct value once (a result table repeats its times and
+labels once per source and item); any other table is written by pandas.
 """
 
 from __future__ import annotations
 
+import csv
+import io
 import os
 import secrets
 from collections.abc import Mapping
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from ..errors import InputError
@@ -203,10 +211,62 @@ def _write_temporary(frame: pd.DataFrame, target: Path) -> Path:
         raise FileExistsError(f"no free temporary name beside {target}")
     try:
         with open(descriptor, "w", encoding="utf-8", newline="") as handle:
-            frame.to_csv(handle, index=False, lineterminator="\n")
+            text = _csv_text(frame)
+            if text is None:
+                frame.to_csv(handle, index=False, lineterminator="\n")
+            else:
+                handle.write(text)
             handle.flush()
             os.fsync(handle.fileno())
     except BaseException:
         temporary.unlink(missing_ok=True)
         raise
     return temporary
+
+
+def _csv_text(frame: pd.DataFrame) -> str | None:
+    """The text of ``frame.to_csv(index=False, lineterminator="\\n")``; None where pandas must.
+
+    Each column becomes its cells as strings, every distinct value formatted once: floats by
+    :func:`repr` (the shortest round-trip form, which is pandas' too), distinct by their bits
+    so that ``-0.0`` stays ``-0.0``; labels quoted as pandas' :mod:`csv` writer quotes them.
+    """
+    if frame.shape[1] < 2 or frame.shape[0] == 0 or not frame.columns.is_unique:
+        return None  # the csv module's special cases (a lone empty field is quoted)
+    columns = []
+    for name in frame.columns:
+        cells = _cells(frame[name])
+        if cells is None:
+            return None
+        columns.append(cells)
+    header = ",".join(_quoted(str(name)) for name in frame.columns)
+    return header + "\n" + "\n".join(map(",".join, zip(*columns, strict=True))) + "\n"
+
+
+def _cells(column: pd.Series) -> list[str] | None:
+    """One column's fields, or None for a kind of column that only pandas formats."""
+    dtype = column.dtype
+    if dtype == np.float64:
+        codes, bits = pd.factorize(column.to_numpy().view(np.int64))
+        texts = [repr(value) for value in bits.view(np.float64).tolist()]
+        texts = ["" if text == "nan" else text for text in texts]
+    elif isinstance(dtype, np.dtype) and dtype.kind in "iub":
+        codes, values = pd.factorize(column.to_numpy())
+        texts = [str(value) for value in values.tolist()]
+    elif isinstance(dtype, pd.CategoricalDtype | pd.StringDtype) or dtype.kind == "O":
+        codes, values = pd.factorize(column)
+        values = list(values)
+        if not all(isinstance(value, str) for value in values):
+            return None
+        texts = [_quoted(value) for value in values]
+    else:
+        return None
+    # A missing value has the code -1, which picks the last text: the empty field.
+    return np.array([*texts, ""], dtype=object)[codes].tolist()
+
+
+def _quoted(text: str) -> str:
+    """`text` as one field of pandas' csv writer (quoted only where it needs quotes)."""
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="\n", quoting=csv.QUOTE_MINIMAL).writerow([text, ""])
+    return buffer.getvalue()[: -len(",\n")]
