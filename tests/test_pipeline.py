@@ -3,10 +3,13 @@
 import numpy as np
 import pandas as pd
 import pytest
+import xarray as xr
 from numpy.testing import assert_allclose
 
 from inducedgait import InputError, analyze, example_trial, tables
 from inducedgait.io.example import example_model
+from inducedgait.io.walking import WALKING_BODY_MASS, walking_trials
+from inducedgait.pipeline import normalise_cycles
 
 BODY_MASS = 70.0
 
@@ -97,6 +100,45 @@ def test_tables_are_tidy_one_row_per_frame_source_item(result):
     assert (row["source"], row["segment"]) == ("knee", "thigh")
     expected = result.acceleration.sel(source="knee", segment="thigh")[0]
     assert_allclose([row["ax"], row["ay"]], expected)
+
+
+@pytest.mark.parametrize("normalised", [False, True])
+def test_tables_are_xarrays_own_tidy_frames(normalised):
+    # The walk has muscles, a contralateral leg and complete cycles (for the normalised tables).
+    right, left = walking_trials()
+    result = analyze(
+        right, body_mass=WALKING_BODY_MASS, contralateral=left, muscles="soleus-gastrocnemius"
+    )
+    index = ["time"]
+    if normalised:
+        result, index = normalise_cycles(result), ["cycle", "cycle_percent"]
+    frames = tables(result)
+    pairs = {
+        "induced_accelerations.csv": (
+            "segment",
+            {
+                "ax": result.acceleration.sel(component="x", drop=True),
+                "ay": result.acceleration.sel(component="y", drop=True),
+                "alpha": result.angular_acceleration,
+            },
+        ),
+        "reactions.csv": (
+            "joint",
+            {
+                "fx": result.reaction_force.sel(component="x", drop=True),
+                "fy": result.reaction_force.sel(component="y", drop=True),
+            },
+        ),
+        "power.csv": (
+            "segment",
+            {"p_linear": result.power_linear, "p_angular": result.power_angular},
+        ),
+    }
+    for name, (item, variables) in pairs.items():
+        order = [*index, "source", item]
+        expected = xr.Dataset(variables).to_dataframe(dim_order=order).reset_index()
+        expected = expected[[*order, *variables]].astype({"source": "str", item: "str"})
+        pd.testing.assert_frame_equal(frames[name], expected)
 
 
 @pytest.mark.parametrize(

@@ -887,8 +887,21 @@ def tables(result: xr.Dataset) -> dict[str, pd.DataFrame]:
     index = ["cycle", "cycle_percent"] if "cycle_percent" in result.dims else ["time"]
 
     def tidy(variables: dict[str, xr.DataArray], columns: list[str]) -> pd.DataFrame:
-        frame = xr.Dataset(variables).to_dataframe().reset_index()
-        return frame[[*index, *columns]]
+        # One row per element of the variables (same dims, C order: index first, then labels);
+        # each dim's coordinate broadcast to that shape is its column (labels as strings).
+        dims = (*index, *(d for d in next(iter(variables.values())).dims if d not in index))
+        first = next(iter(variables.values())).transpose(*dims)
+        shape = first.shape
+        frame = {}
+        for axis, dim in enumerate(dims):
+            coordinate = first[dim].values.reshape(
+                [-1 if i == axis else 1 for i in range(len(dims))]
+            )
+            cells = np.broadcast_to(coordinate, shape).ravel()
+            frame[dim] = cells if dim in index else pd.Series(cells, dtype="str")
+        for name, variable in variables.items():
+            frame[name] = variable.transpose(*dims).values.ravel()
+        return pd.DataFrame(frame)[[*index, *columns]]
 
     x, y = {"component": "x"}, {"component": "y"}
     acceleration = result["acceleration"]
