@@ -43,4 +43,6 @@ def test_muscle_work_is_the_integral_of_joint_power(result):
     work = work_table(result)
     muscles = work[(work.phase == "stance") & (work.source == "muscles")].work.item()
     power = result.joint_power.sel(joint=["ankle", "knee", "hip"]).sum("joint").values
-    assert_allclose(muscles, np.trapezoid(power, result.time.values), rtol=1e-12)
+    # The squat's net muscle work is ~0: the bound is round-off of the integral of |power|.
+    scale = np.trapezoid(np.abs(power), result.time.values)
+    assert_allclose(muscles, np.trapezoid(power, result.time.values), rtol=0, atol=1e-12 * scale)

@@ -100,6 +100,11 @@ def work_table(result: xr.Dataset) -> pd.DataFrame:
     joints = [str(j) for j in result.joint.values if str(j) in result.source.values]
     muscles = result["joint_power"].sel(joint=joints).sum("joint").values
     ankle = result["joint_power"].sel(joint="ankle").values
+    # (time, source, part) with the parts' total last; the muscles as one more source.
+    parts = split.values
+    powers = np.concatenate([parts, parts.sum(axis=2, keepdims=True)], axis=2)
+    sources = [str(source) for source in split.source.values]
+    part_names = [*POWER_PARTS, "total"]
     rows = []
     for number, (first, last) in enumerate(_stances(result["contact"].values), start=1):
         frames = np.arange(first, last)
@@ -108,20 +113,19 @@ def work_table(result: xr.Dataset) -> pd.DataFrame:
         for phase, chosen in phases.items():
             if chosen.size < 2:
                 continue
-            # Trapezoids over the intervals whose two ends are both chosen frames.
+            # Trapezoids over the intervals whose two ends are both chosen frames, as a weight
+            # per frame: half of each interval it ends.
             inside = np.zeros(time.size, dtype=bool)
             inside[chosen] = True
             interval = np.diff(time) * (inside[:-1] & inside[1:])
-
-            def work(power: np.ndarray, interval: np.ndarray = interval) -> float:
-                return float(np.sum(interval * (power[:-1] + power[1:]) / 2))
-
+            weight = np.zeros(time.size)
+            weight[:-1] += interval / 2
+            weight[1:] += interval / 2
+            work = np.tensordot(weight, powers, axes=(0, 0))  # (source, part)
             start, end = float(time[chosen[0]]), float(time[chosen[-1]])
-            for source in split.source.values:
-                values = split.sel(source=source).values
-                for i, part in enumerate([*POWER_PARTS, "total"]):
-                    power = values.sum(axis=1) if part == "total" else values[:, i]
-                    rows.append((number, phase, start, end, str(source), part, work(power)))
-            rows.append((number, phase, start, end, "muscles", "total", work(muscles)))
+            for i, source in enumerate(sources):
+                for j, part in enumerate(part_names):
+                    rows.append((number, phase, start, end, source, part, float(work[i, j])))
+            rows.append((number, phase, start, end, "muscles", "total", float(weight @ muscles)))
     columns = ["stance", "phase", "start", "end", "source", "part", "work"]
     return pd.DataFrame(rows, columns=columns)
