@@ -429,3 +429,40 @@ def test_the_two_legged_model_on_the_shared_trial(shared_data):
 def test_the_two_legged_model_needs_the_other_leg(trial):
     with pytest.raises(InputError, match="other leg"):
         analyze(trial, body_mass=BODY_MASS, model_kind="bilateral")
+
+
+def test_the_other_leg_is_named_by_its_side(shared_data, tmp_path):
+    from inducedgait.io.opensim import read_trc_trial
+
+    from .test_io_opensim import SHARED_MAP
+
+    raw = shared_data / "raw"
+
+    def read(side):
+        return read_trc_trial(
+            raw / "subject01_walk.trc",
+            forces=raw / "subject01_walk_grf.mot",
+            side=side,
+            marker_map=SHARED_MAP,
+        )
+
+    left, right = read("left"), read("right")
+    assert (left.side, right.side) == ("left", "right")
+    model = shared_data / "segments_opensim.toml"
+    result = analyze(left, model, contralateral=right, model_kind="bilateral")
+    assert result.segment.values.tolist()[-3:] == ["foot_r", "shank_r", "thigh_r"]
+    assert {"ankle_r", "knee_r", "hip_r"} <= set(result.source.values)
+    assert "ground_r" in result.joint.values and "ground_l" not in result.joint.values
+    assert any("(suffix _r)" in note for note in result.attrs["notes"])
+    # The right leg analysed with the left as the other: _l, as for trial tables.
+    names = analyze(right, model, contralateral=left, model_kind="bilateral").segment.values
+    assert names.tolist()[-3:] == ["foot_l", "shank_l", "thigh_l"]
+    with pytest.raises(InputError, match="left leg too") as info:
+        analyze(left, model, contralateral=left, model_kind="bilateral")
+    assert info.value.file == left.source
+    # A model file that calls the other (right) leg _l contradicts the files' sides.
+    wrong = tmp_path / "model.toml"
+    wrong.write_text(model.read_text() + "\n[segments.thigh_l]\nmass = 8.0\n")
+    with pytest.raises(InputError, match=r"suffix _r\), but the model file") as info:
+        analyze(left, wrong, contralateral=right, model_kind="bilateral")
+    assert info.value.file == str(wrong)

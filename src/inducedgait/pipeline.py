@@ -22,7 +22,7 @@ from .events import gait_cycles, normalise, stance_events
 from .induced import induced_accelerations
 from .inverse import inverse_dynamics
 from .io import read_trial
-from .io.model_toml import read_model, read_other_leg
+from .io.model_toml import other_leg_suffix, read_model, read_other_leg
 from .io.muscles_toml import read_muscles
 from .io.table import trial_from_frame
 from .io.trial import Trial
@@ -454,7 +454,10 @@ def analyze(
         Analyse only the frames within this interval (both legs). Units: s.
     model_kind : {"one-leg", "bilateral"}, default "one-leg"
         ``bilateral``: HAT and both legs (the ``contralateral`` trial is the other leg, its
-        segments, joints and sources suffixed ``_l``), both feet pinned in double support.
+        segments, joints and sources suffixed ``_l`` for a left leg and ``_r`` for a right
+        one: the readers of C3D and TRC files know the sides; for trial tables the model
+        file's ``[segments.foot_r]`` … tables say ``_r``, else it is ``_l``), both feet
+        pinned in double support.
     muscles : str, path or tuple of Muscle, optional
         Muscles as further sources, named after them: ``"soleus-gastrocnemius"`` (the paper's
         example), a TOML file with ``[muscles.*]`` tables, or :class:`~inducedgait.muscles.Muscle`
@@ -513,8 +516,9 @@ def analyze(
         ):
             raise InputError("the two-legged model needs the other leg's trial (--contralateral)")
         other = _prepare(contralateral, other_model, **options)
+        suffix = _other_suffix(leg, other, model)
         body, kinematics, contact_position, active, moments, more = _bilateral(
-            leg, other, moments, contact, cutoff
+            leg, other, moments, contact, cutoff, suffix
         )
         notes += more
     elif isinstance(contralateral, str) and contralateral == "half-cycle":
@@ -646,14 +650,49 @@ def _muscle_loads(
     return loads
 
 
+def _other_suffix(leg: _Leg, other: _Leg, model: ModelLike) -> str:
+    """The other leg's suffix (DESIGN §2): ``_r`` if the analysed leg is the left one, else ``_l``.
+
+    The sides are those the readers know (C3D, TRC); for two trial tables, the model file's
+    other-leg tables decide, and without them it is ``_l``.
+    """
+    side, other_side = leg.trial.side, other.trial.side
+    if side is not None and side == other_side:
+        raise InputError(
+            f"the two-legged model's other leg is the {side} leg too (the analysed leg is "
+            f"{leg.trial.source}'s {side})",
+            file=other.trial.source,
+        )
+    if side is not None:
+        suffix = "_r" if side == "left" else "_l"
+    elif other_side is not None:
+        suffix = "_l" if other_side == "left" else "_r"
+    else:
+        suffix = None
+    tables = other_leg_suffix(model) if isinstance(model, str | os.PathLike) else None
+    if suffix is not None and tables is not None and tables != suffix:
+        leg_name = "left" if suffix == "_l" else "right"
+        raise InputError(
+            f"the other leg is the {leg_name} one (suffix {suffix}), but the model file "
+            f"describes it in [segments.foot{tables}] … tables",
+            file=str(model),
+        )
+    return suffix or tables or "_l"
+
+
 def _bilateral(
-    leg: _Leg, other: _Leg, moments: np.ndarray | None, contact: str, cutoff: float | None
+    leg: _Leg,
+    other: _Leg,
+    moments: np.ndarray | None,
+    contact: str,
+    cutoff: float | None,
+    suffix: str,
 ) -> tuple[Model, SegmentKinematics, np.ndarray, np.ndarray, np.ndarray | None, list[str]]:
-    """Model, kinematics, contacts and joint moments of HAT and both legs (suffix ``_l``)."""
+    """Model, kinematics, contacts and joint moments of HAT and both legs (other leg: `suffix`)."""
     _check_same_frames(leg, other)
-    body = bilateral_model(leg.body, other.body)
+    body = bilateral_model(leg.body, other.body, suffix=suffix)
     points = {**leg.trial.points}
-    points |= {name + "_l": other.trial.points[name] for name in ("mtp", "ankle", "knee", "hip")}
+    points |= {name + suffix: other.trial.points[name] for name in ("mtp", "ankle", "knee", "hip")}
     kinematics = segment_kinematics(body, leg.trial.time, points, cutoff)
     positions, actives = [], []
     for one in (leg, other):
@@ -668,7 +707,7 @@ def _bilateral(
         both = None
     else:
         both = np.concatenate([moments, other_moments], axis=1)
-    notes = [f"two-legged model: the other leg is {other.trial.source} (suffix _l)", *notes]
+    notes = [f"two-legged model: the other leg is {other.trial.source} (suffix {suffix})", *notes]
     return (
         body,
         kinematics,

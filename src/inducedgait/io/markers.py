@@ -683,7 +683,7 @@ def lab_trial(
         columns["cop_y"] = load.cop[:, 1] - ground
         columns["contact"] = load.contact.astype(float)
     trial = trial_from_frame(pd.DataFrame(columns), source=source)
-    return replace(trial, notes=(*markers.notes, *notes, *gap_notes, *trial.notes))
+    return replace(trial, side=side, notes=(*markers.notes, *notes, *gap_notes, *trial.notes))
 
 
 def _trim(markers: LabMarkers, start: float | None, end: float | None) -> LabMarkers:

@@ -38,7 +38,7 @@ from ..errors import ModelError
 from ..model import ONE_LEG_POINTS, Model, Segment, one_leg_model
 from .files import read_text
 
-__all__ = ["model_from_mapping", "read_model", "read_other_leg", "read_toml"]
+__all__ = ["model_from_mapping", "other_leg_suffix", "read_model", "read_other_leg", "read_toml"]
 
 #: Top-level keys of a model file.
 _TOP_KEYS = ("gravity", "body_mass", "segments", "muscles")
@@ -283,6 +283,40 @@ def read_other_leg(path: str | os.PathLike[str]) -> Model:
         }
         data = {**data, "segments": merged}
     return model_from_mapping(data, source=str(path))
+
+
+def other_leg_suffix(path: str | os.PathLike[str]) -> str | None:
+    """The suffix of a model file's other-leg tables: ``"_l"``, ``"_r"``, or None if it has none.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A model TOML file (DESIGN §2).
+
+    Returns
+    -------
+    str or None
+        ``"_l"`` for ``[segments.foot_l]`` … tables, ``"_r"`` for ``[segments.foot_r]`` ….
+
+    Raises
+    ------
+    ModelError
+        If the file cannot be read as TOML.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     path = Path(folder) / "model.toml"
+    ...     _ = path.write_text("[segments.thigh_r]\\nmass = 7.9\\n")
+    ...     other_leg_suffix(path)
+    '_r'
+    """
+    segments = read_toml(path).get("segments")
+    if not isinstance(segments, Mapping):
+        return None
+    return next((name[-2:] for name in segments if name in _OTHER_LEG_SEGMENTS), None)
 
 
 def _with_defaults(segments: Mapping[str, Any], name: str) -> object:

@@ -39,6 +39,8 @@ class Trial:
     extra : dict of str to ndarray
         Numeric columns outside the trial table, shape (n_frames,) each, e.g. muscle forces
         (N); not checked until used.
+    side : {"right", "left"} or None
+        The leg, where the reader knows it (a C3D or TRC file); None for a trial table.
 
     Examples
     --------
@@ -57,6 +59,7 @@ class Trial:
     source: str = "<trial>"
     notes: tuple[str, ...] = field(default_factory=tuple)
     extra: dict[str, np.ndarray] = field(default_factory=dict)
+    side: str | None = None
 
     @property
     def n_frames(self) -> int:
