@@ -350,3 +350,15 @@ def test_result_tables_take_the_fast_path(tmp_path: Path, monkeypatch: pytest.Mo
     monkeypatch.setattr(pd.DataFrame, "to_csv", refuse)
     write_tables_atomic(frames, tmp_path)
     assert {name: (tmp_path / name).read_text() for name in frames} == expected
+
+
+def test_tables_only_pandas_can_write_are_written_by_pandas(tmp_path: Path) -> None:
+    two_level = pd.DataFrame(
+        [[1.0, 2.0]], columns=pd.MultiIndex.from_tuples([("a", "x"), ("a", "y")])
+    )
+    repeated = pd.DataFrame([[1.0, 2.0]], columns=["a", "a"])
+    dates = pd.DataFrame({"when": pd.to_datetime(["2026-12-13"]), "value": [0.5]})
+    for table in (two_level, repeated, dates):
+        write_csv_atomic(table, tmp_path / "table.csv")
+        expected = table.to_csv(index=False, lineterminator="\n")
+        assert (tmp_path / "table.csv").read_text() == expected

@@ -231,8 +231,10 @@ def _csv_text(frame: pd.DataFrame) -> str | None:
     :func:`repr` (the shortest round-trip form, which is pandas' too), distinct by their bits
     so that ``-0.0`` stays ``-0.0``; labels quoted as pandas' :mod:`csv` writer quotes them.
     """
-    if frame.shape[1] < 2 or frame.shape[0] == 0 or not frame.columns.is_unique:
+    if frame.shape[1] < 2 or frame.shape[0] == 0:
         return None  # the csv module's special cases (a lone empty field is quoted)
+    if isinstance(frame.columns, pd.MultiIndex) or not frame.columns.is_unique:
+        return None
     columns = []
     for name in frame.columns:
         cells = _cells(frame[name])
