@@ -365,6 +365,32 @@ def test_other_side_needs_a_file_with_both_legs(trial_file, tmp_path, capsys):
     assert "other-side" in one_error_line(capsys)
 
 
+@pytest.mark.parametrize(
+    ("words", "message"),
+    [
+        (["--side", "left"], "squat.csv: side applies to .c3d and .trc files only"),
+        (["--marker-map", "map.toml"], "squat.csv: marker_map applies to .c3d and .trc files only"),
+        (["--max-gap", "3"], "squat.csv: max_gap applies to .c3d and .trc files only"),
+        (["--forces", "grf.mot"], "squat.csv: forces applies to .trc files only"),
+    ],
+)
+def test_lab_options_for_a_table_are_one_line(trial_file, tmp_path, capsys, words, message):
+    out = tmp_path / "o"
+    assert main(["analyze", str(trial_file), "--body-mass", "70", *words, "--out", str(out)]) == 2
+    assert one_error_line(capsys).endswith(message)
+    assert not out.exists()
+
+
+def test_forces_for_a_c3d_are_one_line(tmp_path, capsys):
+    from .test_io_c3d import write_walker
+
+    path = tmp_path / "walk.c3d"
+    write_walker(path)
+    arguments = ["analyze", str(path), "--body-mass", "70", "--forces", str(tmp_path / "g.mot")]
+    assert main([*arguments, "--out", str(tmp_path / "o")]) == 2
+    assert one_error_line(capsys) == f"error: {path}: forces applies to .trc files only"
+
+
 def truncated_c3d(tmp_path):
     from .test_io_c3d import write_walker
 

@@ -19,8 +19,7 @@ import pandas as pd
 from .arguments import cutoff, finite, non_negative, positive
 from .batch import add_batch_arguments, batch_command
 from .errors import InducedGaitError, InputError
-from .io.c3d import read_c3d
-from .io.opensim import read_trc_trial
+from .io import LAB_SUFFIXES, read_trial
 from .io.results import write_tables_atomic
 from .io.walking import WALKING_BODY_MASS, walking_trials
 from .pipeline import (
@@ -182,7 +181,8 @@ def _parser() -> argparse.ArgumentParser:
     batch_parser = commands.add_parser(
         "batch",
         help="analyse many trials, in parallel on Dask, resumable, with a combined table",
-        description="Run analyze (and --validate) on every trial matching the patterns; write "
+        description="Run analyze (and --validate, --report) on every trial matching the "
+        "patterns (.csv, .c3d, .trc); write "
         "OUT/<trial>/, summary.csv and combined.parquet (needs pip install inducedgait[batch] "
         "for more than one worker).",
     )
@@ -216,27 +216,23 @@ def _checked(result) -> pd.DataFrame | None:
 
 
 def _read(arguments: argparse.Namespace, side: str):
-    """The trial: a path for a table, read here with the lab options for C3D and TRC files."""
-    suffix = Path(arguments.trial).suffix.lower()
-    options = {
-        "side": side,
-        "marker_map": arguments.marker_map,
-        "max_gap": arguments.max_gap,
-        "contact_threshold": arguments.contact_threshold,
-        "progression": arguments.progression,
-        "start": arguments.start,
-        "end": arguments.end,
-    }
-    if suffix == ".c3d":
-        return read_c3d(arguments.trial, **options)
-    if suffix == ".trc":
-        return read_trc_trial(arguments.trial, forces=arguments.forces, **options)
-    if side != arguments.side:
+    """The trial, read with the lab options (which a .csv table must leave at their defaults)."""
+    if side != arguments.side and Path(arguments.trial).suffix.lower() not in LAB_SUFFIXES:
         raise InputError(
             "--contralateral other-side needs a .c3d or .trc file with both legs",
             file=arguments.trial,
         )
-    return arguments.trial
+    return read_trial(
+        arguments.trial,
+        side=side,
+        marker_map=arguments.marker_map,
+        forces=arguments.forces,
+        max_gap=arguments.max_gap,
+        contact_threshold=arguments.contact_threshold,
+        progression=arguments.progression,
+        start=arguments.start,
+        end=arguments.end,
+    )
 
 
 def _run(arguments: argparse.Namespace) -> tuple[dict, list[str], list[str], tuple | None]:
