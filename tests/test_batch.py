@@ -5,7 +5,9 @@ given to the batch as an existing scheduler, and one that the batch starts itsel
 """
 
 import argparse
+import dataclasses
 import importlib.util
+import json
 import logging
 import os
 import signal
@@ -22,7 +24,9 @@ from numpy.testing import assert_allclose
 from inducedgait import InputError, analyze, example_trial, tables
 from inducedgait.batch import (
     HASH_FILE,
+    REPORT_FILES,
     TrialSettings,
+    _digest,
     add_batch_arguments,
     batch_command,
     expand,
@@ -30,8 +34,12 @@ from inducedgait.batch import (
     run_batch,
     run_trial,
 )
+from inducedgait.cli import main
 from inducedgait.io.results import write_tables_atomic
+from inducedgait.summary import work_table
 from inducedgait.validation import validation_summary, validation_table
+
+from .test_io_c3d import LABELS, write_walker
 
 HAS_DASK = importlib.util.find_spec("distributed") is not None
 HAS_PYARROW = importlib.util.find_spec("pyarrow") is not None
@@ -42,7 +50,8 @@ needs_dask = pytest.mark.skipif(
     not (HAS_DASK and HAS_PYARROW),
     reason="dask[distributed] or pyarrow is not installed (pip install -e '.[batch]')",
 )
-OUTPUTS = ("induced_accelerations.csv", "reactions.csv", "power.csv")
+#: What ``inducedgait analyze`` writes.
+OUTPUTS = ("induced_accelerations.csv", "reactions.csv", "power.csv", "work.csv")
 
 
 def write_trials(folder: Path, n: int, *, stem: str = "squat") -> list[Path]:
@@ -79,7 +88,8 @@ def write_corrupt(folder: Path) -> Path:
 
 def expected_files(trial: Path, folder: Path, **options) -> Path:
     """What ``inducedgait analyze`` writes for this trial, one trial at a time."""
-    write_tables_atomic(tables(analyze(trial, **options)), folder)
+    result = analyze(trial, **options)
+    write_tables_atomic({**tables(result), "work.csv": work_table(result)}, folder)
     return folder
 
 
@@ -131,13 +141,16 @@ def test_expand_refuses_a_pattern_that_matches_nothing(tmp_path):
 
 def test_settings_tables_in_csv_and_toml_say_the_same(tmp_path):
     (tmp_path / "s.csv").write_text(
-        "trial,body_mass,model,contralateral,belt_speed\n"
-        "walk01.csv,72.5,,left01.csv,1.2\n"
-        "walk02.csv,,models/s2.toml,,\n"
+        "trial,body_mass,model,side,marker_map,forces,contralateral,belt_speed\n"
+        "walk01.csv,72.5,,,,,left01.csv,1.2\n"
+        "walk02.csv,,models/s2.toml,,,,half-cycle,\n"
+        "walk03.trc,60,,left,maps/s3.toml,walk03_grf.mot,other-side,\n"
     )
     (tmp_path / "s.toml").write_text(
         '["walk01.csv"]\nbody_mass = 72.5\ncontralateral = "left01.csv"\nbelt_speed = 1.2\n'
-        '["walk02.csv"]\nmodel = "models/s2.toml"\n'
+        '["walk02.csv"]\nmodel = "models/s2.toml"\ncontralateral = "half-cycle"\n'
+        '["walk03.trc"]\nbody_mass = 60\nside = "left"\nmarker_map = "maps/s3.toml"\n'
+        'forces = "walk03_grf.mot"\ncontralateral = "other-side"\n'
     )
     expected = {
         "walk01.csv": {
@@ -145,7 +158,14 @@ def test_settings_tables_in_csv_and_toml_say_the_same(tmp_path):
             "contralateral": tmp_path / "left01.csv",
             "belt_speed": 1.2,
         },
-        "walk02.csv": {"model": tmp_path / "models" / "s2.toml"},
+        "walk02.csv": {"model": tmp_path / "models" / "s2.toml", "contralateral": "half-cycle"},
+        "walk03.trc": {
+            "body_mass": 60.0,
+            "side": "left",
+            "marker_map": tmp_path / "maps" / "s3.toml",
+            "forces": tmp_path / "walk03_grf.mot",
+            "contralateral": "other-side",
+        },
     }
     assert read_settings(tmp_path / "s.csv") == expected
     assert read_settings(tmp_path / "s.toml") == expected
@@ -155,7 +175,12 @@ def test_settings_tables_in_csv_and_toml_say_the_same(tmp_path):
     ("name", "text", "message"),
     [
         ("s.csv", "trial,bodymass\nwalk01.csv,70\n", "unknown column 'bodymass'"),
-        ("s.toml", '["walk01.csv"]\nside = "left"\n', "key walk01.csv.side: unknown setting"),
+        ("s.toml", '["walk01.csv"]\nleg = "left"\n', "key walk01.csv.leg: unknown setting"),
+        ("s.toml", '["walk01.c3d"]\nside = "up"\n', "key walk01.c3d.side: expected right or left"),
+        ("s.csv", "trial,side\nwalk01.c3d,Left\n", "key walk01.c3d.side: expected right or left"),
+        ("s.toml", '["walk01.c3d"]\nmarker_map = 3\n', "key walk01.c3d.marker_map: expected a"),
+        ("s.toml", '["a.csv"]\ncontralateral = ""\n', "a file path or one of other-side, half"),
+        ("s.csv", "trial,belt_speed\nwalk01.csv,fast\n", "key walk01.csv.belt_speed: expected a"),
         ("s.toml", '["walk01.csv"]\nbody_mass = -3\n', "positive number of kg"),
         ("s.csv", "trial,body_mass\nwalk01.csv,heavy\n", "expected a number, got 'heavy'"),
         ("s.csv", "trial,body_mass\nwalk01.csv,70\nwalk01.csv,71\n", "listed twice"),
@@ -169,6 +194,69 @@ def test_bad_settings_tables_are_refused_naming_the_key(tmp_path, name, text, me
     with pytest.raises(InputError, match=message) as caught:
         read_settings(tmp_path / name)
     assert str(tmp_path / name) in str(caught.value)
+
+
+@pytest.mark.parametrize(
+    ("column", "value", "message"),
+    [
+        ("side", "left", "side applies to .c3d and .trc files only"),
+        ("marker_map", "map.toml", "marker_map applies to .c3d and .trc files only"),
+        ("forces", "walk_grf.mot", "forces applies to .trc files only"),
+        ("contralateral", "other-side", "other-side needs a .c3d or .trc file with both legs"),
+    ],
+)
+def test_lab_settings_for_a_table_stop_before_any_work(tmp_path, column, value, message):
+    trials = write_trials(tmp_path / "in", 2)
+    table = tmp_path / "s.csv"
+    table.write_text(f"trial,{column}\nsquat1.csv,{value}\n")
+    with pytest.raises(InputError, match=message) as caught:
+        run_batch(trials, tmp_path / "out", body_mass=70.0, settings=table)
+    assert str(caught.value).startswith(f"{table}: key squat1.csv.{column}: ")
+    assert not (tmp_path / "out").exists()
+
+
+def test_forces_for_a_c3d_trial_are_refused(tmp_path):
+    trial = tmp_path / "walk.c3d"
+    trial.write_bytes(b"")
+    table = tmp_path / "s.toml"
+    table.write_text('["walk.c3d"]\nforces = "walk_grf.mot"\n')
+    with pytest.raises(InputError, match=r"key walk\.c3d\.forces: forces applies to \.trc files"):
+        run_batch([trial], tmp_path / "out", body_mass=70.0, settings=table)
+
+
+def test_every_setting_and_the_bytes_of_every_file_enter_the_hash(tmp_path):
+    trial = write_trials(tmp_path, 1)[0]
+    files = {name: tmp_path / f"{name}.file" for name in ("model", "marker_map", "forces")}
+    files |= {"contralateral": tmp_path / "other.csv", "muscles": tmp_path / "muscles.toml"}
+    for path in files.values():
+        path.write_text("one")
+    changed = {
+        **files,
+        "body_mass": 71.0,
+        "side": "left",
+        "belt_speed": 0.5,
+        "cutoff": None,
+        "contact_threshold": 30.0,
+        "max_gap": 5,
+        "progression": "+x",
+        "contact": "ankle",
+        "validate": True,
+        "report": True,
+    }
+    assert set(changed) == {field.name for field in dataclasses.fields(TrialSettings)}
+    default = _digest(trial, TrialSettings())
+    digests = {default}
+    for name, value in changed.items():
+        settings = TrialSettings(**{name: value})
+        digests.add(_digest(trial, settings))
+        if name in files:
+            before = _digest(trial, settings)
+            value.write_text("two")  # same name, new content
+            assert _digest(trial, settings) != before, name
+    assert len(digests) == 1 + len(changed)
+    keywords = [TrialSettings(contralateral=word) for word in ("other-side", "half-cycle")]
+    keywords.append(TrialSettings(muscles="soleus-gastrocnemius"))
+    assert len({default, *(_digest(trial, settings) for settings in keywords)}) == 4
 
 
 @needs_pyarrow
@@ -370,6 +458,138 @@ def test_an_interrupted_batch_removes_what_a_dead_worker_left(tmp_path, monkeypa
         run_batch(trials, out, body_mass=70.0)
     assert leftovers(out) == []
     assert not (out / "squat0").exists()
+
+
+# --- C3D and TRC trials, reports (workers=1) -------------------------------------------------
+
+
+#: The shared walk's TRC has no ankle or knee markers: stand-ins (as in test_io_opensim.py).
+SHARED_LEFT_MAP = """[left]
+mtp = "L.Toe.Lat"
+ankle = { mean = ["L.Heel", "L.Midfoot.Lat"] }
+knee = "L.Shank.Upper"
+shoulder = "L.Acromium"
+heel = "L.Heel"
+toe = "L.Toe.Tip"
+"""
+
+
+def analyzed(out: Path, trial: Path, *words: str) -> Path:
+    """What ``inducedgait analyze TRIAL WORDS`` writes, in ``out``."""
+    assert main(["analyze", str(trial), *words, "--out", str(out)]) == 0
+    return out
+
+
+def same_files(folder: Path, expected: Path, names=OUTPUTS) -> None:
+    for name in names:
+        assert (folder / name).read_bytes() == (expected / name).read_bytes(), name
+
+
+@needs_pyarrow
+def test_a_trc_trial_gets_its_side_marker_map_and_forces_from_a_settings_csv(tmp_path, shared_data):
+    raw = shared_data / "raw"
+    trial, forces = raw / "subject01_walk.trc", raw / "subject01_walk_grf.mot"
+    (tmp_path / "maps").mkdir()
+    (tmp_path / "maps" / "left.toml").write_text(SHARED_LEFT_MAP)
+    table = tmp_path / "subjects.csv"
+    table.write_text(
+        "trial,body_mass,side,marker_map,forces\n"
+        f"subject01_walk.trc,72.6,left,maps/left.toml,{forces}\n"
+    )
+    summary = run_batch([trial], tmp_path / "out", settings=table)
+    assert summary.loc[0, "status"] == "ok", summary.loc[0, "error"]
+    row = summary.iloc[0]
+    assert (row.side, row.marker_map, row.forces) == (
+        "left",
+        str(tmp_path / "maps" / "left.toml"),
+        str(forces),
+    )
+    words = ["--side", "left", "--marker-map", str(tmp_path / "maps" / "left.toml")]
+    words += ["--forces", str(forces), "--body-mass", "72.6"]
+    expected = analyzed(tmp_path / "expected", trial, *words)
+    same_files(tmp_path / "out" / "subject01_walk", expected)
+    assert (row.n_cycles, row.normalised_over) == (1, "gait cycle")  # left heel strikes: 2
+
+
+@needs_pyarrow
+def test_a_c3d_trial_gets_its_side_marker_map_and_other_side_from_a_settings_toml(tmp_path):
+    trial = tmp_path / "in" / "walk.c3d"
+    trial.parent.mkdir()
+    # The left knee under a label that only the marker map names.
+    write_walker(trial, labels=tuple(label.replace("LKNE", "L_KNEE") for label in LABELS))
+    marker_map = tmp_path / "map.toml"
+    marker_map.write_text('[left]\nknee = "L_KNEE"\n')
+    table = tmp_path / "subjects.toml"
+    table.write_text(
+        '["walk.c3d"]\nside = "left"\nmarker_map = "map.toml"\ncontralateral = "other-side"\n'
+    )
+    out = tmp_path / "out"
+    summary = run_batch([trial], out, body_mass=70.0, settings=table)
+    assert summary.loc[0, "status"] == "ok", summary.loc[0, "error"]
+    assert summary.loc[0, "contralateral"] == "other-side"
+    words = ["--side", "left", "--marker-map", str(marker_map), "--contralateral", "other-side"]
+    expected = analyzed(tmp_path / "expected", trial, *words, "--body-mass", "70")
+    same_files(out / "walk", expected)
+    assert "contralateral" in set(pd.read_csv(out / "walk" / "power.csv").source)
+    # The marker map counts by its bytes: a new comment in it redoes the trial.
+    assert run_batch([trial], out, body_mass=70.0, settings=table)["reused"].tolist() == [True]
+    marker_map.write_text('# second session\n[left]\nknee = "L_KNEE"\n')
+    assert run_batch([trial], out, body_mass=70.0, settings=table)["reused"].tolist() == [False]
+
+
+@needs_pyarrow
+def test_a_lab_option_for_a_table_is_a_failed_row_naming_file_and_option(tmp_path, capsys):
+    trials = write_trials(tmp_path / "in", 1)
+    out = tmp_path / "out"
+    words = [str(trials[0]), "--out", str(out), "--body-mass", "70", "--side", "left"]
+    assert batch_command(parse(*words)) == 1
+    row = pd.read_csv(out / "summary.csv", keep_default_na=False).iloc[0]
+    assert (row.status, row.side) == ("failed", "left")
+    assert row.error == f"{trials[0].absolute()}: side applies to .c3d and .trc files only"
+    assert "failed squat0: " in capsys.readouterr().out
+
+
+@needs_pyarrow
+def test_body_mass_from_is_the_settings_table(tmp_path):
+    trials = write_trials(tmp_path / "in", 2)
+    table = tmp_path / "masses.csv"
+    table.write_text("trial,body_mass\nsquat1.csv,85\n")
+    words = [str(tmp_path / "in" / "*.csv"), "--out", str(tmp_path / "out"), "--body-mass", "70"]
+    arguments = parse(*words, "--body-mass-from", str(table))
+    assert arguments == parse(*words, "--settings", str(table))
+    assert arguments.settings == str(table)
+    assert batch_command(arguments) == 0
+    assert pd.read_csv(tmp_path / "out" / "summary.csv")["body_mass"].tolist() == [70.0, 85.0]
+    expected = expected_files(trials[1], tmp_path / "expected", body_mass=85.0)
+    same_files(tmp_path / "out" / "squat1", expected)
+
+
+@needs_pyarrow
+def test_report_writes_each_trials_page_and_a_rerun_reuses_it(tmp_path, capsys):
+    write_trials(tmp_path / "in", 1)
+    walk = write_walk(tmp_path / "in")
+    out = tmp_path / "out"
+    words = [str(tmp_path / "in" / "*.csv"), "--out", str(out), "--body-mass", "70"]
+    assert batch_command(parse(*words, "--report", "--validate")) == 0
+    for stem in ("squat0", "walk"):
+        record = json.loads((out / stem / HASH_FILE).read_text())
+        assert {"report.html", "stick.png", "power.svg", *OUTPUTS} <= set(record["outputs"])
+        assert sorted(record["outputs"]) == sorted(
+            path.name for path in (out / stem).iterdir() if path.name != HASH_FILE
+        )
+        page = (out / stem / "report.html").read_text()
+        assert "data:image/png;base64" in page
+    # The walk's report has every figure that REPORT_FILES lists (and so _clear removes).
+    assert {name for name in REPORT_FILES} <= {p.name for p in (out / "walk").iterdir()}
+    expected = analyzed(tmp_path / "expected", walk, "--body-mass", "70", "--report")
+    assert {p.name for p in expected.iterdir()} <= {p.name for p in (out / "walk").iterdir()}
+    same_files(out / "walk", expected)
+    capsys.readouterr()
+    assert batch_command(parse(*words, "--report", "--validate")) == 0
+    assert "2 trials: 2 ok (2 unchanged), 0 failed" in capsys.readouterr().out
+    # Without --report the trials are redone, and the old pages go.
+    assert batch_command(parse(*words)) == 0
+    assert not list(out.glob("*/*.html")) and not list(out.glob("*/*.png"))
 
 
 # --- on a Dask cluster --------------------------------------------------------------------------

@@ -11,13 +11,17 @@ row)`` task (STYLE §6): it writes ``out/<trial stem>/`` and returns what it wro
   files: the trials and ``out`` on a shared file system).
 * **Failure isolation**: an exception in a trial (bad input, a singular system, even a bug) or
   a worker that died running it becomes a ``failed`` row with the message; the batch goes on.
-* **Outputs**: per trial the three CSV files of ``inducedgait analyze``, with
-  ``validate`` also ``validation.csv`` and ``validation_summary.csv``, and
-  ``normalised.parquet`` (the trial's part of the combined dataset). They are written to
-  temporary files and renamed into place, and the file ``.inducedgait-hash`` is written last,
-  so a folder holds a complete set with its hash file, or nothing of ours.
-* **Resuming**: the hash is a SHA-256 of the trial file's bytes, of the model and
-  contralateral files' bytes, of every setting and of the package version. A trial whose hash
+* **Outputs**: per trial the four CSV files of ``inducedgait analyze`` (with ``work.csv``),
+  with ``validate`` also ``validation.csv`` and ``validation_summary.csv``, with ``report``
+  also ``report.html`` and its figures, and ``normalised.parquet`` (the trial's part of the
+  combined dataset). They are written to temporary files and renamed into place, and the file
+  ``.inducedgait-hash`` is written last, so a folder holds a complete set with its hash file,
+  or nothing of ours.
+* **Trials**: ``.csv`` tables (DESIGN §2) and ``.c3d`` or ``.trc`` files, read with the lab
+  options (side, marker map, a TRC's ``.mot`` of forces, …) of :func:`~inducedgait.io.read_trial`.
+* **Resuming**: the hash is a SHA-256 of the trial file's bytes, of the bytes of the files
+  that the settings name (model, marker map, forces, contralateral trial, muscles), of every
+  setting and of the package version. A trial whose hash
   file matches and whose outputs are all there is not run again: its summary row is read back
   (``reused`` is true). Failed trials are always run again.
 * **Interrupting** (Ctrl-C) cancels what has not started, closes a local cluster (its worker
@@ -68,8 +72,10 @@ import pandas as pd
 
 from .arguments import cutoff, finite, non_negative, positive, positive_whole
 from .errors import InducedGaitError, InputError
+from .io import LAB_SUFFIXES, read_trial
 from .io.results import write_csv_atomic, write_tables_atomic
-from .pipeline import analyze, tables
+from .pipeline import CONTACT_MODELS, MUSCLE_PRESETS, analyze, tables
+from .summary import work_table
 from .validation import validation_summary, validation_table
 
 __all__ = [
@@ -83,16 +89,43 @@ __all__ = [
 ]
 
 #: Keys a settings table may give per trial, overriding the command-line defaults.
-SETTINGS_KEYS = ("body_mass", "model", "contralateral", "belt_speed")
+SETTINGS_KEYS = (
+    "body_mass",
+    "model",
+    "side",
+    "marker_map",
+    "forces",
+    "contralateral",
+    "belt_speed",
+)
+#: Settings keys whose values are file paths (relative to the settings table).
+_PATH_KEYS = ("model", "marker_map", "forces", "contralateral")
+#: Values of ``contralateral`` that are not a file: the other leg of the same C3D/TRC file, or
+#: this leg's own half a gait cycle later.
+CONTRALATERAL_KEYWORDS = ("other-side", "half-cycle")
+#: The legs a C3D or TRC file can be read for.
+SIDES = ("right", "left")
 #: The file written last in a trial's folder: its hash, outputs and summary row (JSON).
 HASH_FILE = ".inducedgait-hash"
+#: What :func:`~inducedgait.report.write_report` may write: the page and each figure's PNG and
+#: SVG.
+REPORT_FILES = (
+    "report.html",
+    *(
+        f"{stem}.{kind}"
+        for stem in ("grf_check", "stick", "power", "grf")
+        for kind in ("png", "svg")
+    ),
+)
 #: Every output a trial's folder may hold (removed again when the trial is redone).
 OUTPUT_FILES = (
     "induced_accelerations.csv",
     "reactions.csv",
     "power.csv",
+    "work.csv",
     "validation.csv",
     "validation_summary.csv",
+    *REPORT_FILES,
     "normalised.parquet",
 )
 #: Samples of a normalised cycle, 0 … 100 %.
@@ -120,6 +153,9 @@ SUMMARY_COLUMNS = (
     "normalised_over",
     "body_mass",
     "model",
+    "side",
+    "marker_map",
+    "forces",
     "contralateral",
     "belt_speed",
     "elapsed_analyze",
@@ -138,7 +174,7 @@ VALIDATION_FIGURES = (
     "power_max",
 )
 #: Bump when the outputs change for the same inputs, so that old folders are redone.
-_OUTPUT_FORMAT = 1
+_OUTPUT_FORMAT = 2
 #: Least time between two rewrites of ``summary.csv`` while a batch runs. Units: s.
 _SUMMARY_INTERVAL = 2.0
 
@@ -155,16 +191,33 @@ class TrialSettings:
         Model file (TOML, DESIGN §2); ``None`` uses ``body_mass`` with Winter's table.
     body_mass : float, optional
         Units: kg.
-    contralateral : Path, optional
-        The other leg's trial table.
+    side : {"right", "left"}, default "right"
+        The leg to read from a C3D or TRC file (a ``.csv`` table is one leg already).
+    marker_map : Path, optional
+        Marker labels of the points in a C3D or TRC file (TOML); ``None``: the built-in map.
+    forces : Path, optional
+        OpenSim ground-reaction file (``.mot``) of a TRC trial.
+    contralateral : Path or {"other-side", "half-cycle"}, optional
+        The other leg's trial table; ``"other-side"``: the other leg of the same C3D or TRC
+        file; ``"half-cycle"``: this leg's own, half a gait cycle later.
     belt_speed : float, optional
         Treadmill belt speed; ``None``: detected. Units: m/s.
     cutoff : float or None, default 6.0
         Low-pass cutoff; ``None``: no filtering. Units: Hz.
     contact_threshold : float, default 20.0
         Units: N.
+    max_gap : int, default 10
+        Longest marker gap of a C3D or TRC file filled by cubic spline, in frames.
+    progression : {"+x", "-x", "+y", "-y"}, optional
+        The lab axis of walking in a C3D or TRC file; ``None``: detected.
+    muscles : str or Path, optional
+        Muscles as sources: a preset name (``"soleus-gastrocnemius"``) or a TOML file.
+    contact : str, default "cop"
+        Foot-ground contact model in stance (:data:`~inducedgait.pipeline.CONTACT_MODELS`).
     validate : bool, default False
         Also write the paper's two checks (``validation.csv``, ``validation_summary.csv``).
+    report : bool, default False
+        Also write ``report.html`` and its figures.
 
     Examples
     --------
@@ -174,11 +227,19 @@ class TrialSettings:
 
     model: Path | None = None
     body_mass: float | None = None
-    contralateral: Path | None = None
+    side: str = "right"
+    marker_map: Path | None = None
+    forces: Path | None = None
+    contralateral: Path | str | None = None
     belt_speed: float | None = None
     cutoff: float | None = 6.0
     contact_threshold: float = 20.0
+    max_gap: int = 10
+    progression: str | None = None
+    muscles: str | Path | None = None
+    contact: str = "cop"
     validate: bool = False
+    report: bool = False
 
 
 # --- finding trials and their settings ------------------------------------------------------
@@ -238,20 +299,24 @@ def read_settings(path: str | os.PathLike[str]) -> dict[str, dict[str, Any]]:
     ----------
     path : str or path-like
         ``.csv``: a column ``trial`` (file names such as ``walk01.csv``) and any of the columns
-        ``body_mass`` (kg), ``model``, ``contralateral`` (file paths) and ``belt_speed`` (m/s);
-        an empty cell leaves the default. ``.toml``: one table per trial,
-        ``["walk01.csv"]`` with the same keys. Relative paths are relative to this file's folder.
+        of :data:`SETTINGS_KEYS`: ``body_mass`` (kg), ``model`` (file), ``side`` (``right`` or
+        ``left``), ``marker_map`` (file), ``forces`` (a TRC trial's ``.mot``),
+        ``contralateral`` (file, ``other-side`` or ``half-cycle``) and ``belt_speed`` (m/s);
+        an empty cell leaves the default. ``.toml``: one table per trial, ``["walk01.csv"]``
+        with the same keys. Relative paths are relative to this file's folder.
 
     Returns
     -------
     dict
-        File name -> the settings it gives (``model`` and ``contralateral`` as Paths).
+        File name -> the settings it gives (files as Paths, ``side`` and the keywords of
+        ``contralateral`` as strings).
 
     Raises
     ------
     InputError
         If the file cannot be read, has an unknown key or column, a trial twice, a value of the
-        wrong kind, or both ``model`` and ``body_mass`` for one trial.
+        wrong kind, or both ``model`` and ``body_mass`` for one trial; naming the file, and the
+        trial and key (``walk01.csv.side``) or column.
 
     Examples
     --------
@@ -312,7 +377,7 @@ def _csv_entries(path: Path, source: str) -> dict[str, dict]:
         name = record["trial"].strip()
         if name in entries:
             raise InputError(f"trial {name!r} is listed twice", file=source, column="trial")
-        values = {}
+        values: dict[str, Any] = {}
         for key in SETTINGS_KEYS:
             text = record.get(key, "").strip()
             if not text:
@@ -322,7 +387,7 @@ def _csv_entries(path: Path, source: str) -> dict[str, dict]:
                     values[key] = float(text)
                 except ValueError:
                     raise InputError(
-                        f"trial {name}: expected a number, got {text!r}", file=source, column=key
+                        f"expected a number, got {text!r}", file=source, key=f"{name}.{key}"
                     ) from None
             else:
                 values[key] = text
@@ -346,10 +411,21 @@ def _checked_entry(values: dict, name: str, source: str, folder: Path) -> dict[s
                 kind = "a positive number of kg" if key == "body_mass" else "a number of m/s"
                 raise InputError(f"expected {kind}, got {value!r}", file=source, key=where)
             checked[key] = float(value)
+        elif key == "side":
+            if value not in SIDES:
+                raise InputError(f"expected right or left, got {value!r}", file=source, key=where)
+            checked[key] = value
         else:
             if not isinstance(value, str) or not value.strip():
-                raise InputError(f"expected a file path, got {value!r}", file=source, key=where)
-            checked[key] = folder / value.strip()
+                kind = "a file path"
+                if key == "contralateral":
+                    kind += f" or one of {', '.join(CONTRALATERAL_KEYWORDS)}"
+                raise InputError(f"expected {kind}, got {value!r}", file=source, key=where)
+            text = value.strip()
+            if key == "contralateral" and text in CONTRALATERAL_KEYWORDS:
+                checked[key] = text
+            else:
+                checked[key] = folder / text
     if "model" in checked and "body_mass" in checked:
         raise InputError("give a model or a body mass, not both", file=source, key=name)
     return checked
@@ -369,6 +445,7 @@ def _settings_per_trial(
     settings = []
     for path in trials:
         given = dict(table.get(path.name, {}))
+        _check_lab_settings(path, given, source)
         # A trial's own model replaces the default body mass, and its own body mass the model.
         if "model" in given:
             given.setdefault("body_mass", None)
@@ -376,6 +453,24 @@ def _settings_per_trial(
             given.setdefault("model", None)
         settings.append(replace(defaults, **given))
     return settings
+
+
+def _check_lab_settings(path: Path, given: Mapping[str, Any], source: str) -> None:
+    """Refuse a table's lab settings for a trial file that they do not apply to."""
+    suffix = path.suffix.lower()
+    refused = []
+    if suffix not in LAB_SUFFIXES:
+        if given.get("side", "right") != "right":
+            refused.append(("side", "applies to .c3d and .trc files only"))
+        if given.get("marker_map") is not None:
+            refused.append(("marker_map", "applies to .c3d and .trc files only"))
+        if given.get("contralateral") == "other-side":
+            refused.append(("contralateral", "other-side needs a .c3d or .trc file with both legs"))
+    if suffix != ".trc" and given.get("forces") is not None:
+        refused.append(("forces", "applies to .trc files only"))
+    if refused:
+        key, message = refused[0]
+        raise InputError(f"{key} {message}", file=source, key=f"{path.name}.{key}")
 
 
 def _check_stems(trials: Sequence[Path]) -> None:
@@ -413,13 +508,25 @@ def _version() -> str:
 
 
 def _digest(trial: Path, settings: TrialSettings) -> str:
-    """SHA-256 of the trial's and its files' contents, the settings and the package version."""
+    """SHA-256 of the trial's and its files' contents, the settings and the package version.
+
+    Files count by their bytes (not their names); a keyword of ``contralateral`` and a preset
+    of ``muscles`` by their name.
+    """
+    other, muscles = settings.contralateral, settings.muscles
     record = asdict(settings) | {
         "format": _OUTPUT_FORMAT,
         "inducedgait": _version(),
         "trial": _file_digest(trial),
         "model": _file_digest(settings.model),
-        "contralateral": _file_digest(settings.contralateral),
+        "marker_map": _file_digest(settings.marker_map),
+        "forces": _file_digest(settings.forces),
+        "contralateral": (
+            other if other in CONTRALATERAL_KEYWORDS or other is None else _file_digest(other)
+        ),
+        "muscles": (
+            muscles if muscles in MUSCLE_PRESETS or muscles is None else _file_digest(muscles)
+        ),
     }
     return hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()
 
@@ -581,10 +688,16 @@ def _clear_temporaries(out: Path) -> None:
 
 
 def _settings_columns(settings: TrialSettings) -> dict[str, Any]:
+    def text(value) -> str:
+        return "" if value is None else str(value)
+
     return {
         "body_mass": settings.body_mass,
-        "model": "" if settings.model is None else str(settings.model),
-        "contralateral": "" if settings.contralateral is None else str(settings.contralateral),
+        "model": text(settings.model),
+        "side": settings.side,
+        "marker_map": text(settings.marker_map),
+        "forces": text(settings.forces),
+        "contralateral": text(settings.contralateral),
         "belt_speed": settings.belt_speed,
     }
 
@@ -614,9 +727,10 @@ def run_trial(
     Parameters
     ----------
     trial : str or path-like
-        The trial table (DESIGN §2).
+        The trial table (DESIGN §2), or a C3D or TRC file (read with the settings' side,
+        marker map, forces, …: :func:`~inducedgait.io.read_trial`).
     settings : TrialSettings
-        Model, options and whether to validate.
+        Model, options and whether to validate and to write a report.
     out : str or path-like
         The batch's output folder; the trial's outputs go to its subfolder named by the
         trial's stem.
@@ -624,7 +738,8 @@ def run_trial(
     Returns
     -------
     paths : list of Path
-        The files written (none when the trial failed).
+        The files written (none when the trial failed): those of ``inducedgait analyze``
+        (:data:`OUTPUT_FILES`), without the hash file.
     row : dict
         The trial's row of ``summary.csv`` (module docstring): ``status`` is ``ok`` or
         ``failed`` with ``error``.
@@ -655,16 +770,19 @@ def run_trial(
     _clear(folder)
     try:
         result = analyze(
-            trial,
+            _read(trial, settings, settings.side),
             settings.model,
             body_mass=settings.body_mass,
             cutoff=settings.cutoff,
             contact_threshold=settings.contact_threshold,
-            contralateral=settings.contralateral,
+            contralateral=_contralateral(trial, settings),
             belt_speed=settings.belt_speed,
+            muscles=settings.muscles,
+            contact=settings.contact,
         )
-        written = tables(result)
+        written = {**tables(result), "work.csv": work_table(result)}
         figures = {}
+        table = None
         if settings.validate:
             table = validation_table(result)
             summary = validation_summary(result, table)
@@ -673,7 +791,10 @@ def run_trial(
             figures = {name: float(whole[name]) for name in VALIDATION_FIGURES}
         normalised, n_cycles, over = _normalised_table(result, trial.stem)
         analysed = time.perf_counter()
-        paths = write_tables_atomic(written, folder)
+        paths = []
+        if settings.report:
+            paths += _write_report(result, folder, table)
+        paths += write_tables_atomic(written, folder)
         _write_parquet(normalised, folder / "normalised.parquet")
         paths.append(folder / "normalised.parquet")
         time_ = result["time"].values
@@ -710,6 +831,53 @@ def run_trial(
         _clear(folder)
         raise
     return paths, row
+
+
+def _read(trial: Path, settings: TrialSettings, side: str):
+    """The trial read with the settings' lab options (which a table must leave at defaults)."""
+    return read_trial(
+        trial,
+        side=side,
+        marker_map=settings.marker_map,
+        forces=settings.forces,
+        max_gap=settings.max_gap,
+        contact_threshold=settings.contact_threshold,
+        progression=settings.progression,
+    )
+
+
+def _contralateral(trial: Path, settings: TrialSettings):
+    """What ``analyze`` takes as the other leg: a path, ``"half-cycle"``, the other side's trial."""
+    if settings.contralateral != "other-side":
+        return settings.contralateral
+    if trial.suffix.lower() not in LAB_SUFFIXES:
+        raise InputError(
+            "contralateral other-side needs a .c3d or .trc file with both legs", file=str(trial)
+        )
+    return _read(trial, settings, "left" if settings.side == "right" else "right")
+
+
+def _write_report(result, folder: Path, table: pd.DataFrame | None) -> list[Path]:
+    """Write ``report.html`` and its figures into the trial's folder, as ``analyze --report``.
+
+    ``table``: the trial's validation table if already made; the model check uses it where the
+    trial has force data, as the command does.
+    """
+    # Imported here: plotting loads matplotlib, which a batch without reports does not need.
+    from .report import write_report
+
+    validation = None
+    if bool(result["contact"].any()):
+        validation = validation_table(result) if table is None else table
+    before = set(folder.iterdir()) if folder.is_dir() else set()
+    write_report(result, folder, validation=validation)
+    written = sorted(set(folder.iterdir()) - before)
+    unknown = [path for path in written if path.name not in REPORT_FILES]
+    if unknown:  # _clear would not remove it again: REPORT_FILES is behind report.py
+        for path in unknown:
+            path.unlink()
+        raise RuntimeError(f"the report wrote {unknown[0].name}, which is not in REPORT_FILES")
+    return written
 
 
 def _reusable(folder: Path, digest: str) -> dict | None:
@@ -875,10 +1043,17 @@ def run_batch(
     model: str | os.PathLike[str] | None = None,
     body_mass: float | None = None,
     settings: str | os.PathLike[str] | None = None,
+    side: str = "right",
+    marker_map: str | os.PathLike[str] | None = None,
+    max_gap: int = 10,
+    progression: str | None = None,
     cutoff: float | None = 6.0,
     contact_threshold: float = 20.0,
     belt_speed: float | None = None,
+    muscles: str | os.PathLike[str] | None = None,
+    contact: str = "cop",
     validate: bool = False,
+    report: bool = False,
     workers: int = 1,
     scheduler: str | None = None,
     progress: Progress | None = None,
@@ -897,16 +1072,31 @@ def run_batch(
         Default body mass for Winter's table. Units: kg.
     settings : str or path-like, optional
         Per-trial settings table (:func:`read_settings`); each trial's entries override the
-        defaults above (its ``model`` replaces the default ``body_mass`` and vice versa).
+        defaults above (its ``model`` replaces the default ``body_mass`` and vice versa): body
+        mass, model, side, marker map, forces, contralateral, belt speed.
+    side : {"right", "left"}, default "right"
+        Default leg to read from C3D and TRC files.
+    marker_map : str or path-like, optional
+        Default marker map (TOML) of C3D and TRC files; ``None``: the built-in map.
+    max_gap : int, default 10
+        Longest marker gap of a C3D or TRC file filled by cubic spline, in frames.
+    progression : {"+x", "-x", "+y", "-y"}, optional
+        The lab axis of walking in C3D and TRC files; ``None``: detected per trial.
     cutoff : float or None, default 6.0
         Low-pass cutoff; ``None``: no filtering. Units: Hz.
     contact_threshold : float, default 20.0
         Units: N.
     belt_speed : float, optional
         Default treadmill belt speed (``None``: detected per trial). Units: m/s.
+    muscles : str or path-like, optional
+        Muscles as sources: a preset name (``"soleus-gastrocnemius"``) or a TOML file.
+    contact : str, default "cop"
+        Foot-ground contact model (:data:`~inducedgait.pipeline.CONTACT_MODELS`).
     validate : bool, default False
         Also write each trial's ``validation.csv`` and ``validation_summary.csv`` and put the
         whole-trial figures in the summary.
+    report : bool, default False
+        Also write each trial's ``report.html`` and its figures.
     workers : int, default 1
         1: run in this process, one trial after the other; more: a Dask ``LocalCluster`` of
         that many worker processes, one thread each.
@@ -925,7 +1115,8 @@ def run_batch(
     Raises
     ------
     InputError
-        On bad settings, colliding stems, or ``workers`` not a positive integer.
+        On bad settings (naming the table, the trial and the key), a side or contact model
+        that does not exist, colliding stems, or ``workers`` not a positive integer.
     InducedGaitError
         If dask or pyarrow is missing, or the cluster cannot be started or reached.
     KeyboardInterrupt
@@ -959,14 +1150,25 @@ def run_batch(
         raise InputError(f"workers must be a positive whole number, got {workers!r}")
     if scheduler is not None and workers != 1:
         raise InputError("give workers or a scheduler, not both: the cluster has its own workers")
+    if side not in SIDES:
+        raise InputError(f"side must be right or left, got {side!r}")
+    if contact not in CONTACT_MODELS:
+        raise InputError(f"contact must be one of {', '.join(CONTACT_MODELS)}, got {contact!r}")
     _check_stems(paths)
     defaults = TrialSettings(
         model=None if model is None else Path(model),
         body_mass=body_mass,
+        side=side,
+        marker_map=None if marker_map is None else Path(marker_map),
         belt_speed=belt_speed,
         cutoff=cutoff,
         contact_threshold=contact_threshold,
+        max_gap=max_gap,
+        progression=progression,
+        muscles=muscles if muscles is None or muscles in MUSCLE_PRESETS else Path(muscles),
+        contact=contact,
         validate=validate,
+        report=report,
     )
     table = {} if settings is None else read_settings(settings)
     per_trial = _settings_per_trial(paths, defaults, table, str(settings))
@@ -975,8 +1177,11 @@ def run_batch(
     per_trial = [
         replace(
             one,
-            model=None if one.model is None else one.model.absolute(),
-            contralateral=None if one.contralateral is None else one.contralateral.absolute(),
+            **{
+                name: value.absolute()
+                for name in (*_PATH_KEYS, "muscles")
+                if isinstance(value := getattr(one, name), Path)
+            },
         )
         for one in per_trial
     ]
@@ -1065,9 +1270,23 @@ def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--settings",
+        "--body-mass-from",
+        dest="settings",
         metavar="FILE",
-        help="per-trial settings (.csv with a 'trial' column, or .toml tables) keyed by file "
-        f"name: {', '.join(SETTINGS_KEYS)}; they override the options",
+        help="per-trial settings table (.csv with a 'trial' column, or .toml tables) keyed by "
+        f"file name: {', '.join(SETTINGS_KEYS)} (paths relative to FILE); they override the "
+        "options",
+    )
+    lab = parser.add_argument_group("C3D and TRC files")
+    lab.add_argument("--side", choices=SIDES, default="right", help="leg to analyse")
+    lab.add_argument("--marker-map", metavar="MAP.toml", help="marker labels of the points")
+    lab.add_argument(
+        "--max-gap", metavar="FRAMES", type=int, default=10, help="longest gap filled (10)"
+    )
+    lab.add_argument(
+        "--progression",
+        choices=("+x", "-x", "+y", "-y"),
+        help="the lab axis of walking (default: detected)",
     )
     parser.add_argument(
         "--cutoff",
@@ -1090,9 +1309,27 @@ def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
         help="treadmill belt speed for powers in the belt's frame (default: detected; 0: lab)",
     )
     parser.add_argument(
+        "--contact",
+        choices=CONTACT_MODELS,
+        default="cop",
+        help="foot-ground contact in stance: pin at the CoP (default), at the ankle or mtp, "
+        "a weld, or none",
+    )
+    parser.add_argument(
+        "--muscles",
+        metavar="NAME|FILE.toml",
+        help="muscles as sources: 'soleus-gastrocnemius' (the paper's example) or a TOML file "
+        "with [muscles.*] tables",
+    )
+    parser.add_argument(
         "--validate",
         action="store_true",
         help="also write each trial's validation.csv and validation_summary.csv",
+    )
+    parser.add_argument(
+        "--report",
+        action="store_true",
+        help="also write each trial's report.html and its figures",
     )
     where = parser.add_mutually_exclusive_group()
     where.add_argument(
@@ -1180,10 +1417,17 @@ def batch_command(arguments: argparse.Namespace) -> int:
             model=arguments.model,
             body_mass=arguments.body_mass,
             settings=arguments.settings,
+            side=arguments.side,
+            marker_map=arguments.marker_map,
+            max_gap=arguments.max_gap,
+            progression=arguments.progression,
             cutoff=arguments.cutoff,
             contact_threshold=arguments.contact_threshold,
             belt_speed=arguments.belt_speed,
+            muscles=arguments.muscles,
+            contact=arguments.contact,
             validate=arguments.validate,
+            report=arguments.report,
             workers=arguments.workers,
             scheduler=arguments.scheduler,
             progress=printer,
