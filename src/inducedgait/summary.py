@@ -44,26 +44,27 @@ def power_split(result: xr.Dataset) -> xr.DataArray:
     >>> split.part.values.tolist()
     ['hat_horizontal', 'hat_vertical', 'hat_rotational', 'leg']
     """
-    hat = {"segment": "hat"}
-    mass = result["segment_mass"].sel(hat)
-    velocity = result["com_velocity"].sel(hat).copy()
-    velocity.loc[{"component": "x"}] = velocity.sel(component="x") + result.attrs["belt_speed"]
-    linear = mass * result["acceleration"].sel(hat) * velocity
-    rotational = (
-        result["segment_inertia"].sel(hat)
-        * result["angular_acceleration"].sel(hat)
-        * result["angular_velocity"].sel(hat)
+    segments = [str(segment) for segment in result.segment.values]
+    hat = segments.index("hat")
+    leg = [segments.index(name) for name in ("foot", "shank", "thigh")]
+    # (time, source, segment[, component]) arrays; velocities (time, segment[, component]).
+    acceleration = result["acceleration"].transpose("time", "source", "segment", "component")
+    velocity = result["com_velocity"].transpose("time", "segment", "component").values[:, hat]
+    velocity = velocity + [result.attrs["belt_speed"], 0.0]
+    components = [str(component) for component in acceleration.component.values]
+    linear = float(result["segment_mass"][hat]) * acceleration.values[:, :, hat] * velocity[:, None]
+    angular = result["angular_acceleration"].transpose("time", "source", "segment").values
+    omega = result["angular_velocity"].transpose("time", "segment").values[:, hat]
+    rotational = float(result["segment_inertia"][hat]) * angular[:, :, hat] * omega[:, None]
+    power = result["power_linear"] + result["power_angular"]
+    to_leg = power.transpose("time", "source", "segment").values[:, :, leg].sum(axis=2)
+    x, y = components.index("x"), components.index("y")
+    parts = np.stack([linear[..., x], linear[..., y], rotational, to_leg], axis=2)
+    split = xr.DataArray(
+        parts,
+        dims=("time", "source", "part"),
+        coords={"time": result["time"], "source": result["source"], "part": list(POWER_PARTS)},
     )
-    leg = ["foot", "shank", "thigh"]
-    to_leg = (result["power_linear"] + result["power_angular"]).sel(segment=leg).sum("segment")
-    parts = [
-        linear.sel(component="x", drop=True),
-        linear.sel(component="y", drop=True),
-        rotational.drop_vars("segment"),
-        to_leg,
-    ]
-    split = xr.concat([part.drop_vars("segment", errors="ignore") for part in parts], "part")
-    split = split.assign_coords(part=list(POWER_PARTS)).transpose("time", "source", "part")
     return split.assign_attrs(units="W", long_name="power of each source to HAT and leg")
 
 
