@@ -137,7 +137,10 @@ def test_tables_are_xarrays_own_tidy_frames(normalised):
     for name, (item, variables) in pairs.items():
         order = [*index, "source", item]
         expected = xr.Dataset(variables).to_dataframe(dim_order=order).reset_index()
-        expected = expected[[*order, *variables]].astype({"source": "str", item: "str"})
+        labels = {
+            name: pd.CategoricalDtype(result[name].values.tolist()) for name in ("source", item)
+        }
+        expected = expected[[*order, *variables]].astype(labels)
         pd.testing.assert_frame_equal(frames[name], expected)
 
 

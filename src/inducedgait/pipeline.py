@@ -912,7 +912,8 @@ def tables(result: xr.Dataset) -> dict[str, pd.DataFrame]:
     dict of str to pandas.DataFrame
         ``induced_accelerations.csv`` (``time, source, segment, ax, ay, alpha``; m/s², rad/s²),
         ``reactions.csv`` (``time, source, joint, fx, fy``; N) and ``power.csv``
-        (``time, source, segment, p_linear, p_angular``; W), one row per frame × source × item.
+        (``time, source, segment, p_linear, p_angular``; W), one row per frame × source × item;
+        the labels (``source``, ``segment``, ``joint``) are categoricals in the result's order.
 
     Examples
     --------
@@ -927,20 +928,20 @@ def tables(result: xr.Dataset) -> dict[str, pd.DataFrame]:
 
     def tidy(variables: dict[str, xr.DataArray], columns: list[str]) -> pd.DataFrame:
         # One row per element of the variables (same dims, C order: index first, then labels);
-        # each dim's coordinate broadcast to that shape is its column (labels as strings).
+        # each dim's coordinate broadcast to that shape is its column (labels as categories,
+        # in the result's order).
         dims = (*index, *(d for d in next(iter(variables.values())).dims if d not in index))
         first = next(iter(variables.values())).transpose(*dims)
-        shape = first.shape
         frame = {}
         for axis, dim in enumerate(dims):
-            coordinate = first[dim].values.reshape(
-                [-1 if i == axis else 1 for i in range(len(dims))]
-            )
-            cells = np.broadcast_to(coordinate, shape).ravel()
-            frame[dim] = cells if dim in index else pd.Series(cells, dtype="str")
+            values = first[dim].values
+            cells = np.arange(values.size) if dim not in index else values
+            shape = [-1 if i == axis else 1 for i in range(len(dims))]
+            cells = np.broadcast_to(cells.reshape(shape), first.shape).ravel()
+            frame[dim] = cells if dim in index else pd.Categorical.from_codes(cells, values)
         for name, variable in variables.items():
             frame[name] = variable.transpose(*dims).values.ravel()
-        return pd.DataFrame(frame)[[*index, *columns]]
+        return pd.DataFrame({name: frame[name] for name in (*index, *columns)})
 
     x, y = {"component": "x"}, {"component": "y"}
     acceleration = result["acceleration"]
