@@ -250,8 +250,10 @@ def _cells(column: pd.Series) -> list[str] | None:
     dtype = column.dtype
     if dtype == np.float64:
         codes, bits = pd.factorize(column.to_numpy().view(np.int64))
-        texts = [repr(value) for value in bits.view(np.float64).tolist()]
-        texts = ["" if text == "nan" else text for text in texts]
+        values = bits.view(np.float64)
+        texts = [repr(value) for value in values.tolist()]
+        for missing in np.flatnonzero(np.isnan(values)):
+            texts[missing] = ""
     elif isinstance(dtype, np.dtype) and dtype.kind in "iub":
         codes, values = pd.factorize(column.to_numpy())
         texts = [str(value) for value in values.tolist()]
@@ -263,6 +265,8 @@ def _cells(column: pd.Series) -> list[str] | None:
         texts = [_quoted(value) for value in values]
     else:
         return None
+    if len(texts) == len(codes):
+        return texts  # every value distinct: the codes are 0, 1, 2, …
     # A missing value has the code -1, which picks the last text: the empty field.
     return np.array([*texts, ""], dtype=object)[codes].tolist()
 
