@@ -647,7 +647,9 @@ if __name__ == "__main__":
 
 @needs_dask
 def test_ctrl_c_stops_a_local_cluster_batch_with_one_line_and_nothing_partial(tmp_path):
-    write_trials(tmp_path / "in", 12)
+    # Enough trials that some are still to run after two have finished (one takes ~0.1 s).
+    n_trials = 40
+    write_trials(tmp_path / "in", n_trials)
     out = tmp_path / "out"
     (tmp_path / "run.py").write_text(RUN_BATCH)
     words = [str(tmp_path / "in" / "*.csv"), "--out", str(out), "--body-mass", "70"]
@@ -678,7 +680,7 @@ def test_ctrl_c_stops_a_local_cluster_batch_with_one_line_and_nothing_partial(tm
     assert leftovers(out) == []
     done = pd.read_csv(out / "summary.csv")["trial"].tolist()
     again = run_batch(sorted((tmp_path / "in").glob("*.csv")), out, body_mass=70.0)
-    assert again["status"].tolist() == ["ok"] * 12
+    assert again["status"].tolist() == ["ok"] * n_trials
     assert again.set_index("trial").loc[done, "reused"].all()
 
 
@@ -687,7 +689,9 @@ def test_a_trial_whose_worker_dies_is_one_failed_row_and_redone_next_time(tmp_pa
     import dask
     from dask.distributed import Client, LocalCluster
 
-    trials = write_trials(tmp_path / "in", 8)
+    # Enough trials that some are still to run when the first has finished (one takes ~0.1 s).
+    n_trials = 24
+    trials = write_trials(tmp_path / "in", n_trials)
     out = tmp_path / "out"
     # No second chance on another worker: the trials that the killed worker held fail.
     with (
@@ -720,7 +724,7 @@ def test_a_trial_whose_worker_dies_is_one_failed_row_and_redone_next_time(tmp_pa
     assert failed["error"].str.contains("KilledWorker").all()
     assert leftovers(out) == []
     again = run_batch(trials, out, body_mass=70.0)
-    assert again["status"].tolist() == ["ok"] * 8
+    assert again["status"].tolist() == ["ok"] * n_trials
     assert (~again["reused"]).sum() == len(failed)
 
 
