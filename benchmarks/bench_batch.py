@@ -15,14 +15,14 @@ loop and the peak memory of a process doing the work, all measured in the same r
   processes (one thread each) started, used through ``run_batch(…, scheduler=ADDRESS)`` and
   closed, all inside the timed region.
 
-Every batch writes what ``inducedgait analyze`` writes (three CSV files) plus
-``normalised.parquet`` per trial and ``summary.csv`` and ``combined.parquet`` at the end; the
-loop writes the three CSV files. ``CPU s/trial`` is the user + system time of the measuring
-process and its children over the trials, ``cores busy`` that time over the wall time: on a
-machine shared with other work, fewer cores than workers are busy. Each measurement runs in
-a fresh child process, whose ``getrusage`` gives the peak resident memory: of that process
-(in-process batch, the client of a cluster) and of its largest child (a cluster worker; an
-``inducedgait analyze``). One run per configuration: each trial is a repeat, and the figure
+Every batch writes what ``inducedgait analyze`` writes (four CSV files) plus
+``normalised.parquet`` and the hash file per trial and ``summary.csv`` and ``combined.parquet``
+at the end; the loop writes the four CSV files. ``CPU s/trial`` is the user + system time of
+the measuring process and its children over the trials, ``cores busy`` that time over the wall
+time: on a machine shared with other work, fewer cores than workers are busy. Each measurement
+runs in a fresh child process, whose ``getrusage`` gives the peak resident memory: of that
+process (in-process batch, the client of a cluster) and of its largest child (a cluster worker;
+an ``inducedgait analyze``). One run per configuration: each trial is a repeat, and the figure
 is the whole batch's wall time over its number of trials. BLAS threads: 1.
 """
 

@@ -386,6 +386,32 @@ def test_a_rerun_redoes_only_what_changed_or_was_not_finished(tmp_path):
     assert not (out / "squat0" / "validation.csv").exists()
 
 
+def test_outputs_a_crash_spoiled_are_found_by_their_checksums_and_redone(tmp_path):
+    trials = write_trials(tmp_path / "in", 3)
+    out = tmp_path / "out"
+    run_batch(trials, out, body_mass=70.0)
+    good = (out / "squat1" / "power.csv").read_bytes()
+    # What a machine crash can leave without fsync: the name in place, the data not.
+    (out / "squat1" / "power.csv").write_bytes(b"")
+    spoiled = (out / "squat2" / "normalised.parquet").read_bytes()
+    (out / "squat2" / "normalised.parquet").write_bytes(bytes(len(spoiled)))  # zeros, same size
+    again = run_batch(trials, out, body_mass=70.0)
+    assert again["reused"].tolist() == [True, False, False]
+    assert (out / "squat1" / "power.csv").read_bytes() == good
+    assert (out / "squat2" / "normalised.parquet").read_bytes() == spoiled
+
+
+def test_batch_outputs_are_not_flushed_one_by_one(tmp_path, monkeypatch):
+    import inducedgait.batch
+    import inducedgait.io.results
+
+    calls = []
+    monkeypatch.setattr(inducedgait.io.results.os, "fsync", calls.append)
+    monkeypatch.setattr(inducedgait.batch.os, "fsync", calls.append)
+    run_trial(write_trials(tmp_path, 1)[0], TrialSettings(body_mass=70.0), tmp_path / "out")
+    assert calls == []
+
+
 def interrupt_writing(monkeypatch, at: int, error: BaseException) -> list[Path]:
     """Make the at-th trial's parquet write raise, after its CSV files are in place."""
     import inducedgait.batch

@@ -362,3 +362,14 @@ def test_tables_only_pandas_can_write_are_written_by_pandas(tmp_path: Path) -> N
         write_csv_atomic(table, tmp_path / "table.csv")
         expected = table.to_csv(index=False, lineterminator="\n")
         assert (tmp_path / "table.csv").read_text() == expected
+
+
+@pytest.mark.parametrize(("durable", "n_flushed"), [(True, 3), (False, 0)])
+def test_durable_flushes_every_file_before_its_rename(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, durable: bool, n_flushed: int
+) -> None:
+    flushed = []
+    monkeypatch.setattr(results.os, "fsync", flushed.append)
+    write_tables_atomic(_tables(), tmp_path, durable=durable)
+    assert len(flushed) == n_flushed
+    assert sorted(path.name for path in tmp_path.iterdir()) == sorted(_tables())

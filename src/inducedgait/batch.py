@@ -15,15 +15,18 @@ row)`` task (STYLE §6): it writes ``out/<trial stem>/`` and returns what it wro
   with ``validate`` also ``validation.csv`` and ``validation_summary.csv``, with ``report``
   also ``report.html`` and its figures, and ``normalised.parquet`` (the trial's part of the
   combined dataset). They are written to temporary files and renamed into place, and the file
-  ``.inducedgait-hash`` is written last, so a folder holds a complete set with its hash file,
-  or nothing of ours.
+  ``.inducedgait-hash`` is written last, with the SHA-256 of every output, so a folder holds
+  a complete set with its hash file, or nothing of ours. They are not flushed to the disk one
+  by one (``fsync``, ~1 ms a file here, more on a network file system): a machine that
+  crashes may leave an empty or partial file under its final name, which the next run finds
+  by its checksum and redoes.
 * **Trials**: ``.csv`` tables (DESIGN §2) and ``.c3d`` or ``.trc`` files, read with the lab
   options (side, marker map, a TRC's ``.mot`` of forces, …) of :func:`~inducedgait.io.read_trial`.
 * **Resuming**: the hash is a SHA-256 of the trial file's bytes, of the bytes of the files
   that the settings name (model, marker map, forces, contralateral trial, muscles), of every
   setting and of the package version. A trial whose hash
-  file matches and whose outputs are all there is not run again: its summary row is read back
-  (``reused`` is true). Failed trials are always run again.
+  file matches and whose outputs are all there, each with its recorded SHA-256, is not run
+  again: its summary row is read back (``reused`` is true). Failed trials are always run again.
 * **Interrupting** (Ctrl-C) cancels what has not started, closes a local cluster (its worker
   processes ignore SIGINT and finish the trial they are running), removes the temporary and
   incomplete files of the trials that did not finish, writes ``summary.csv`` with the trials
@@ -174,7 +177,7 @@ VALIDATION_FIGURES = (
     "power_max",
 )
 #: Bump when the outputs change for the same inputs, so that old folders are redone.
-_OUTPUT_FORMAT = 2
+_OUTPUT_FORMAT = 3
 #: Least time between two rewrites of ``summary.csv`` while a batch runs. Units: s.
 _SUMMARY_INTERVAL = 2.0
 
@@ -627,14 +630,18 @@ def _temporary(target: Path) -> Path:
     return target.with_name(f".{target.name}.{secrets.token_hex(4)}.tmp")
 
 
-def _write_atomic(target: Path, write: Callable[[Any], None]) -> None:
-    """Write through ``write(binary handle)`` to a temporary file, flush, rename into place."""
+def _write_atomic(target: Path, write: Callable[[Any], None], *, durable: bool = True) -> None:
+    """Write through ``write(binary handle)`` to a temporary file, rename it into place.
+
+    ``durable``: flush it to the disk first (:func:`~inducedgait.io.results.write_tables_atomic`).
+    """
     temporary = _temporary(target)
     try:
         with open(temporary, "xb") as handle:
             write(handle)
             handle.flush()
-            os.fsync(handle.fileno())
+            if durable:
+                os.fsync(handle.fileno())
         os.replace(temporary, target)
     except BaseException:
         temporary.unlink(missing_ok=True)
@@ -650,7 +657,7 @@ def _write_parquet(table, target: Path) -> None:
 
     # No statistics: a trial's file is only read whole, into combined.parquet (3× faster).
     options = {"use_dictionary": _LABELS, "write_statistics": False}
-    _write_atomic(target, lambda handle: pq.write_table(table, handle, **options))
+    _write_atomic(target, lambda handle: pq.write_table(table, handle, **options), durable=False)
 
 
 def _clear(folder: Path, *, keep_complete: bool = False) -> None:
@@ -794,7 +801,7 @@ def run_trial(
         paths = []
         if settings.report:
             paths += _write_report(result, folder, table)
-        paths += write_tables_atomic(written, folder)
+        paths += write_tables_atomic(written, folder, durable=False)
         _write_parquet(normalised, folder / "normalised.parquet")
         paths.append(folder / "normalised.parquet")
         time_ = result["time"].values
@@ -819,9 +826,11 @@ def run_trial(
         finished = time.perf_counter()
         row["elapsed_write"] = finished - analysed
         row["elapsed_total"] = finished - start
-        record = {"hash": digest, "outputs": [path.name for path in paths], "row": row}
+        # Each output's SHA-256: a rerun reuses the folder only if they all still match.
+        outputs = {path.name: _file_digest(path) for path in paths}
+        record = {"hash": digest, "outputs": outputs, "row": row}
         text = json.dumps(record, indent=1).encode()
-        _write_atomic(folder / HASH_FILE, lambda handle: handle.write(text))
+        _write_atomic(folder / HASH_FILE, lambda handle: handle.write(text), durable=False)
     except Exception as error:
         _clear(folder)
         row = _failed_row(trial, settings, _message(error), digest)
@@ -886,7 +895,10 @@ def _reusable(folder: Path, digest: str) -> dict | None:
         record = json.loads((folder / HASH_FILE).read_text())
         if record["hash"] != digest or record["row"]["status"] != "ok":
             return None
-        if not all((folder / name).is_file() for name in record["outputs"]):
+        outputs = record["outputs"]
+        if not isinstance(outputs, dict):
+            return None
+        if any(_file_digest(folder / name) != sha for name, sha in outputs.items()):
             return None
         return {**record["row"], "reused": True}
     except (OSError, ValueError, KeyError, TypeError):

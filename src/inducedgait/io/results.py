@@ -76,7 +76,7 @@ def write_csv_atomic(frame: pd.DataFrame, path: str | os.PathLike[str]) -> None:
 
 
 def write_tables_atomic(
-    tables: Mapping[str, pd.DataFrame], directory: str | os.PathLike[str]
+    tables: Mapping[str, pd.DataFrame], directory: str | os.PathLike[str], *, durable: bool = True
 ) -> list[Path]:
     """Write several tables as CSV files in one folder: all of them, or none.
 
@@ -87,6 +87,12 @@ def write_tables_atomic(
         index is not. Not modified.
     directory : str or path-like
         The folder; created (with its parents) if missing.
+    durable : bool, default True
+        Flush every file to the disk (:func:`os.fsync`) before it is renamed into place, so
+        that even a crash of the machine cannot leave an empty or partial file under its final
+        name. False skips that (~1 ms a file, more on network file systems) for callers that
+        verify their files by checksums instead, as ``inducedgait batch`` does; a failure of
+        the program is still all-or-none either way.
 
     Returns
     -------
@@ -141,7 +147,7 @@ def write_tables_atomic(
     current = directory
     try:
         for frame, current in zip(frames, targets, strict=True):
-            temporaries.append(_write_temporary(frame, current))
+            temporaries.append(_write_temporary(frame, current, durable=durable))
         for temporary, current in zip(temporaries, targets, strict=True):
             os.replace(temporary, current)
             renamed += 1
@@ -194,8 +200,8 @@ def _remove_folders(created: list[Path]) -> None:
             return
 
 
-def _write_temporary(frame: pd.DataFrame, target: Path) -> Path:
-    """Write `frame` to a new temporary file beside `target`, flushed to disk; return its path.
+def _write_temporary(frame: pd.DataFrame, target: Path, *, durable: bool) -> Path:
+    """Write `frame` to a new temporary file beside `target` (flushed to disk if `durable`).
 
     The file is created with mode 0o666 less the umask, as an ordinary file would be (a
     :func:`tempfile.mkstemp` file is private, 0o600, and would stay so after the rename).
@@ -217,7 +223,8 @@ def _write_temporary(frame: pd.DataFrame, target: Path) -> Path:
             else:
                 handle.write(text)
             handle.flush()
-            os.fsync(handle.fileno())
+            if durable:
+                os.fsync(handle.fileno())
     except BaseException:
         temporary.unlink(missing_ok=True)
         raise
