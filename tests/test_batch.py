@@ -564,6 +564,23 @@ def test_a_c3d_trial_gets_its_side_marker_map_and_other_side_from_a_settings_tom
 
 
 @needs_pyarrow
+def test_contralateral_other_side_for_every_trial_from_the_command_line(tmp_path):
+    trial = tmp_path / "in" / "walk.c3d"
+    trial.parent.mkdir()
+    write_walker(trial)
+    out = tmp_path / "out"
+    words = [str(trial), "--out", str(out), "--body-mass", "70", "--contralateral", "other-side"]
+    assert batch_command(parse(*words)) == 0
+    expected = analyzed(
+        tmp_path / "expected", trial, "--contralateral", "other-side", "--body-mass", "70"
+    )
+    same_files(out / "walk", expected)
+    assert "contralateral" in set(pd.read_csv(out / "walk" / "power.csv").source)
+    with pytest.raises(InputError, match="other-side or half-cycle for every trial"):
+        run_batch([trial], out, body_mass=70.0, contralateral=str(trial))
+
+
+@needs_pyarrow
 def test_a_lab_option_for_a_table_is_a_failed_row_naming_file_and_option(tmp_path, capsys):
     trials = write_trials(tmp_path / "in", 1)
     out = tmp_path / "out"
@@ -728,9 +745,10 @@ def test_a_trial_whose_worker_dies_is_one_failed_row_and_redone_next_time(tmp_pa
             dashboard_address=":0",
             silence_logs=logging.CRITICAL,
         ) as local,
-        Client(local) as client,
     ):
-        pids = list(client.run(os.getpid).values())
+        # One client at a time in this process: run_batch makes its own.
+        with Client(local) as client:
+            pids = list(client.run(os.getpid).values())
 
         def kill_workers(row, n_done, n_trials):
             if n_done != 1:
@@ -747,7 +765,7 @@ def test_a_trial_whose_worker_dies_is_one_failed_row_and_redone_next_time(tmp_pa
         )
     failed = summary[summary.status == "failed"]
     assert len(failed) >= 1
-    assert failed["error"].str.contains("KilledWorker").all()
+    assert failed["error"].str.contains("KilledWorker").all(), failed["error"].tolist()
     assert leftovers(out) == []
     again = run_batch(trials, out, body_mass=70.0)
     assert again["status"].tolist() == ["ok"] * n_trials

@@ -1062,6 +1062,7 @@ def run_batch(
     cutoff: float | None = 6.0,
     contact_threshold: float = 20.0,
     belt_speed: float | None = None,
+    contralateral: str | None = None,
     muscles: str | os.PathLike[str] | None = None,
     contact: str = "cop",
     validate: bool = False,
@@ -1100,6 +1101,9 @@ def run_batch(
         Units: N.
     belt_speed : float, optional
         Default treadmill belt speed (``None``: detected per trial). Units: m/s.
+    contralateral : {"other-side", "half-cycle"}, optional
+        Default other leg of every trial: the other side of the same C3D or TRC file, or this
+        leg's own half a gait cycle later; a settings table may name a file per trial.
     muscles : str or path-like, optional
         Muscles as sources: a preset name (``"soleus-gastrocnemius"``) or a TOML file.
     contact : str, default "cop"
@@ -1166,6 +1170,11 @@ def run_batch(
         raise InputError(f"side must be right or left, got {side!r}")
     if contact not in CONTACT_MODELS:
         raise InputError(f"contact must be one of {', '.join(CONTACT_MODELS)}, got {contact!r}")
+    if contralateral is not None and contralateral not in CONTRALATERAL_KEYWORDS:
+        raise InputError(
+            f"contralateral must be {' or '.join(CONTRALATERAL_KEYWORDS)} for every trial (a "
+            f"file per trial goes in the settings table), got {contralateral!r}"
+        )
     _check_stems(paths)
     defaults = TrialSettings(
         model=None if model is None else Path(model),
@@ -1173,6 +1182,7 @@ def run_batch(
         side=side,
         marker_map=None if marker_map is None else Path(marker_map),
         belt_speed=belt_speed,
+        contralateral=contralateral,
         cutoff=cutoff,
         contact_threshold=contact_threshold,
         max_gap=max_gap,
@@ -1321,6 +1331,12 @@ def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
         help="treadmill belt speed for powers in the belt's frame (default: detected; 0: lab)",
     )
     parser.add_argument(
+        "--contralateral",
+        choices=CONTRALATERAL_KEYWORDS,
+        help="the other leg of every trial: 'other-side' of the same C3D/TRC file, or "
+        "'half-cycle': this leg's own half a gait cycle later (a file per trial: --settings)",
+    )
+    parser.add_argument(
         "--contact",
         choices=CONTACT_MODELS,
         default="cop",
@@ -1436,6 +1452,7 @@ def batch_command(arguments: argparse.Namespace) -> int:
             cutoff=arguments.cutoff,
             contact_threshold=arguments.contact_threshold,
             belt_speed=arguments.belt_speed,
+            contralateral=arguments.contralateral,
             muscles=arguments.muscles,
             contact=arguments.contact,
             validate=arguments.validate,
