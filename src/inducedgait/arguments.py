@@ -1,4 +1,4 @@
-"""Argument types shared by the command lines (``cli.py`` and ``batch.py``)."""
+"""Argument types and option groups shared by the command lines (``cli.py`` and ``batch.py``)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,14 @@ import argparse
 import math
 from collections.abc import Callable
 
-__all__ = ["cutoff", "number_of", "positive_whole"]
+__all__ = [
+    "SIDES",
+    "add_lab_options",
+    "add_signal_options",
+    "cutoff",
+    "number_of",
+    "positive_whole",
+]
 
 
 def number_of(kind: str, accept: Callable[[float], bool]) -> Callable[[str], float]:
@@ -96,3 +103,73 @@ def positive_whole(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected a positive whole number, got {text!r}")
     return value
+
+
+#: The legs a C3D or TRC file can be read for.
+SIDES = ("right", "left")
+
+
+def add_lab_options(parser: argparse.ArgumentParser, *, forces: bool = True) -> None:
+    """Add the group of options for reading C3D and TRC files (side, marker map, gaps, …).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser; gets ``side``, ``marker_map``, ``max_gap``, ``progression``
+        and, with `forces`, ``forces`` (a TRC's ground-reaction .mot).
+    forces : bool, default True
+        Whether to offer ``--forces``.
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser()
+    >>> add_lab_options(parser, forces=False)
+    >>> parser.parse_args(["--side", "left"]).side
+    'left'
+    """
+    lab = parser.add_argument_group("C3D and TRC files")
+    lab.add_argument("--side", choices=SIDES, default="right", help="leg to analyse")
+    lab.add_argument("--marker-map", metavar="MAP.toml", help="marker labels of the points")
+    if forces:
+        lab.add_argument("--forces", metavar="GRF.mot", help="OpenSim ground-reaction file (.trc)")
+    lab.add_argument(
+        "--max-gap", metavar="FRAMES", type=int, default=10, help="longest gap filled (10)"
+    )
+    lab.add_argument(
+        "--progression",
+        choices=("+x", "-x", "+y", "-y"),
+        help="the lab axis of walking (default: detected)",
+    )
+
+
+def add_signal_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--cutoff`` (low-pass filter, Hz or none) and ``--contact-threshold`` (N).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser()
+    >>> add_signal_options(parser)
+    >>> options = parser.parse_args(["--cutoff", "none"])
+    >>> options.cutoff, options.contact_threshold
+    (None, 20.0)
+    """
+    parser.add_argument(
+        "--cutoff",
+        metavar="HZ|none",
+        type=cutoff,
+        default=6.0,
+        help="low-pass cutoff of the 4th-order zero-lag Butterworth filter (default 6; "
+        "'none': points as given)",
+    )
+    parser.add_argument(
+        "--contact-threshold",
+        metavar="N",
+        type=non_negative,
+        default=20.0,
+        help="vertical force above which the foot is pinned at the CoP (default 20)",
+    )

@@ -73,7 +73,7 @@ from typing import Any, TextIO
 import numpy as np
 import pandas as pd
 
-from .arguments import cutoff, finite, non_negative, positive, positive_whole
+from .arguments import SIDES, add_lab_options, add_signal_options, finite, positive, positive_whole
 from .errors import InducedGaitError, InputError
 from .io import LAB_SUFFIXES, read_trial
 from .io.results import write_csv_atomic, write_tables_atomic
@@ -106,8 +106,6 @@ _PATH_KEYS = ("model", "marker_map", "forces", "contralateral")
 #: Values of ``contralateral`` that are not a file: the other leg of the same C3D/TRC file, or
 #: this leg's own half a gait cycle later.
 CONTRALATERAL_KEYWORDS = ("other-side", "half-cycle")
-#: The legs a C3D or TRC file can be read for.
-SIDES = ("right", "left")
 #: The file written last in a trial's folder: its hash, outputs and summary row (JSON).
 HASH_FILE = ".inducedgait-hash"
 #: What :func:`~inducedgait.report.write_report` may write: the page and each figure's PNG and
@@ -154,13 +152,7 @@ SUMMARY_COLUMNS = (
     "duration",
     "n_cycles",
     "normalised_over",
-    "body_mass",
-    "model",
-    "side",
-    "marker_map",
-    "forces",
-    "contralateral",
-    "belt_speed",
+    *SETTINGS_KEYS,
     "elapsed_analyze",
     "elapsed_write",
     "elapsed_total",
@@ -1299,31 +1291,8 @@ def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
         f"file name: {', '.join(SETTINGS_KEYS)} (paths relative to FILE); they override the "
         "options",
     )
-    lab = parser.add_argument_group("C3D and TRC files")
-    lab.add_argument("--side", choices=SIDES, default="right", help="leg to analyse")
-    lab.add_argument("--marker-map", metavar="MAP.toml", help="marker labels of the points")
-    lab.add_argument(
-        "--max-gap", metavar="FRAMES", type=int, default=10, help="longest gap filled (10)"
-    )
-    lab.add_argument(
-        "--progression",
-        choices=("+x", "-x", "+y", "-y"),
-        help="the lab axis of walking (default: detected)",
-    )
-    parser.add_argument(
-        "--cutoff",
-        metavar="HZ|none",
-        type=cutoff,
-        default=6.0,
-        help="low-pass cutoff (default 6; 'none': points as given)",
-    )
-    parser.add_argument(
-        "--contact-threshold",
-        metavar="N",
-        type=non_negative,
-        default=20.0,
-        help="vertical force above which the foot is pinned at the CoP (default 20)",
-    )
+    add_lab_options(parser, forces=False)
+    add_signal_options(parser)
     parser.add_argument(
         "--belt-speed",
         metavar="M/S",

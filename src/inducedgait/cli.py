@@ -16,7 +16,7 @@ from typing import NoReturn
 
 import pandas as pd
 
-from .arguments import cutoff, finite, non_negative, positive
+from .arguments import add_lab_options, add_signal_options, finite, positive
 from .batch import add_batch_arguments, batch_command
 from .errors import InducedGaitError, InputError
 from .io import LAB_SUFFIXES, read_trial
@@ -51,18 +51,7 @@ def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
     parser.add_argument(
         "trial", metavar="TRIAL", help="trial table (.csv, DESIGN §2), or a .c3d or .trc file"
     )
-    lab = parser.add_argument_group("C3D and TRC files")
-    lab.add_argument("--side", choices=("right", "left"), default="right", help="leg to analyse")
-    lab.add_argument("--marker-map", metavar="MAP.toml", help="marker labels of the points")
-    lab.add_argument("--forces", metavar="GRF.mot", help="OpenSim ground-reaction file (.trc)")
-    lab.add_argument(
-        "--max-gap", metavar="FRAMES", type=int, default=10, help="longest gap filled (10)"
-    )
-    lab.add_argument(
-        "--progression",
-        choices=("+x", "-x", "+y", "-y"),
-        help="the lab axis of walking (default: detected)",
-    )
+    add_lab_options(parser)
     body = parser.add_mutually_exclusive_group()
     body.add_argument("--model", metavar="MODEL.toml", help="segment parameters (DESIGN §2)")
     body.add_argument(
@@ -71,21 +60,7 @@ def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
         type=positive,
         help="scale Winter's (2009) table to this body mass and the trial's segment lengths",
     )
-    parser.add_argument(
-        "--cutoff",
-        metavar="HZ|none",
-        type=cutoff,
-        default=6.0,
-        help="low-pass cutoff of the 4th-order zero-lag Butterworth filter (default 6; "
-        "'none': points as given)",
-    )
-    parser.add_argument(
-        "--contact-threshold",
-        metavar="N",
-        type=non_negative,
-        default=20.0,
-        help="vertical force above which the foot is pinned at the CoP (default 20)",
-    )
+    add_signal_options(parser)
     parser.add_argument("--start", metavar="S", type=finite, help="analyse from this time on")
     parser.add_argument("--end", metavar="S", type=finite, help="analyse up to this time")
     parser.add_argument("--out", metavar="DIR", default=out, help=f"output folder (default {out})")
