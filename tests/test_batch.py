@@ -678,6 +678,40 @@ def test_a_restarted_batch_redoes_only_the_unfinished_and_the_fixed(tmp_path, cl
     assert (out / "corrupt" / "power.csv").read_bytes() == (folder / "power.csv").read_bytes()
 
 
+@needs_dask
+@pytest.mark.parametrize("finished", [True, False])
+def test_a_result_lost_on_the_way_is_the_trials_folder_if_complete(
+    tmp_path, monkeypatch, cluster, finished
+):
+    from distributed import Future
+
+    address, _ = cluster
+    trials = write_trials(tmp_path / "in", 2)
+    out = tmp_path / "out"
+    real = Future.result
+
+    def lost(self, *args, **kwargs):
+        _, row = real(self, *args, **kwargs)
+        if not finished:  # as if the worker died before it wrote the hash file
+            (out / row["trial"] / HASH_FILE).unlink()
+        raise RuntimeError("lost on the way")
+
+    monkeypatch.setattr(Future, "result", lost)
+    summary = run_batch(trials, out, body_mass=70.0, scheduler=address)
+    if finished:
+        assert summary["status"].tolist() == ["ok", "ok"]
+        assert not summary["reused"].any()
+        for trial in trials:
+            folder = expected_files(trial, tmp_path / "expected" / trial.stem, body_mass=70.0)
+            for name in OUTPUTS:
+                assert (out / trial.stem / name).read_bytes() == (folder / name).read_bytes()
+    else:
+        assert summary["status"].tolist() == ["failed", "failed"]
+        assert (summary["error"] == "unexpected RuntimeError: lost on the way").all()
+        assert leftovers(out) == []
+        assert not any((out / trial.stem).exists() for trial in trials)
+
+
 RUN_BATCH = """
 import argparse, sys
 from inducedgait.batch import add_batch_arguments, batch_command

@@ -34,7 +34,8 @@ row)`` task (STYLE §6): it writes ``out/<trial stem>/`` and returns what it wro
   ``scheduler`` the trials running at that moment cannot be stopped: they finish, all or
   nothing, by themselves. ``summary.csv`` is also rewritten (atomically) at most every two
   seconds while the batch runs, so a killed batch leaves a usable one.
-* **Combined dataset** (``combined.parquet``, written only when a batch completes): one tidy
+* **Combined dataset** (``combined.parquet``, in place only when a batch completes; each
+  trial is appended while the batch runs, as soon as the trials before it are done): one tidy
   table, a row per trial × cycle × source × quantity × item × sample, with columns ``trial,
   normalised_over, cycle, cycle_percent, source, quantity, item, value``. Quantities are those
   of the CSV files: ``ax, ay`` (m/s²), ``alpha`` (rad/s²), ``p_linear, p_angular`` (W) of each
@@ -996,10 +997,17 @@ def _run_on_dask(
             index, trial, settings = futures[future]
             try:
                 _, row = future.result()
-            except Exception as error:  # e.g. KilledWorker: its workers died running it
-                # Given up, so no worker runs it any more: remove what a dead one left.
-                _clear(out / trial.stem)
-                row = _failed_row(trial, settings, _message(error), _digest(trial, settings))
+            except Exception as error:
+                # Not the trial's (run_trial makes those a row) but Dask's: a KilledWorker (its
+                # workers died running it) or a result lost on the way. Given up, so no worker
+                # runs it any more: a complete folder is its result, anything else is removed.
+                digest = _digest(trial, settings)
+                done = _reusable(out / trial.stem, digest)
+                if done is None:
+                    _clear(out / trial.stem)
+                    row = _failed_row(trial, settings, _message(error), digest)
+                else:
+                    row = {**done, "reused": False}
             finish(index, row)
             future.release()
     finally:
@@ -1010,34 +1018,57 @@ def _run_on_dask(
             cluster.close()
 
 
-def _write_combined(out: Path, summary: _Summary) -> Path:
-    import pyarrow.parquet as pq
+class _Combined:
+    """``combined.parquet``, written while the batch runs.
 
-    target = out / "combined.parquet"
-    paths = [
-        out / row["trial"] / "normalised.parquet"
-        for row in summary.rows
-        if row is not None and row["status"] == "ok"
-    ]
+    A trial's part is appended as soon as it and every trial before it (in the order given)
+    have their rows, so the table keeps the trials' order and little is left to do when the
+    last one finishes; the file is renamed into place by :meth:`close` only.
+    """
 
-    def write(handle) -> None:
-        writer = None
-        try:
-            for path in paths:
-                table = pq.read_table(path)
-                if writer is None:
-                    # Statistics of the labels let readers skip row groups (one per trial).
-                    statistics = [*_LABELS, "cycle"]
-                    options = {"use_dictionary": _LABELS, "write_statistics": statistics}
-                    writer = pq.ParquetWriter(handle, table.schema, **options)
-                writer.write_table(table)
-        finally:
-            if writer is not None:
-                writer.close()
+    def __init__(self, out: Path, n_trials: int) -> None:
+        self.out = out
+        self.rows: list[dict | None] = [None] * n_trials
+        self.next = 0
+        self.temporary = _temporary(out / "combined.parquet")
+        self.handle = None
+        self.writer = None
 
-    if paths:
-        _write_atomic(target, write)
-    return target
+    def add(self, index: int, row: dict) -> None:
+        """Take trial `index`'s row; append every part that is now next in order."""
+        import pyarrow.parquet as pq
+
+        self.rows[index] = row
+        while self.next < len(self.rows) and (done := self.rows[self.next]) is not None:
+            self.rows[self.next] = {}  # appended: keep nothing
+            self.next += 1
+            if done["status"] != "ok":
+                continue
+            table = pq.read_table(self.out / done["trial"] / "normalised.parquet")
+            if self.writer is None:
+                self.handle = open(self.temporary, "xb")  # closed by close() or abort()
+                # Statistics of the labels let readers skip row groups (one per trial).
+                options = {"use_dictionary": _LABELS, "write_statistics": [*_LABELS, "cycle"]}
+                self.writer = pq.ParquetWriter(self.handle, table.schema, **options)
+            self.writer.write_table(table)
+
+    def close(self) -> None:
+        """Finish the file and rename it into place (all trials must have their rows)."""
+        if self.writer is None:
+            return
+        self.writer.close()
+        self.handle.flush()
+        os.fsync(self.handle.fileno())
+        self.handle.close()
+        os.replace(self.temporary, self.out / "combined.parquet")
+
+    def abort(self) -> None:
+        """Drop the unfinished file."""
+        if self.writer is not None:
+            with contextlib.suppress(Exception):
+                self.writer.close()
+            self.handle.close()
+        self.temporary.unlink(missing_ok=True)
 
 
 def run_batch(
@@ -1206,12 +1237,14 @@ def run_batch(
     out.mkdir(parents=True, exist_ok=True)
     _clear_temporaries(out)
     summary = _Summary(out / "summary.csv", paths, validate)
+    combined = _Combined(out, len(paths))
     n_done = 0
 
     def finish(index: int, row: dict) -> None:
         nonlocal n_done
         n_done += 1
         summary.add(index, row)
+        combined.add(index, row)
         if progress is not None:
             progress(row, n_done, len(paths))
 
@@ -1238,10 +1271,11 @@ def run_batch(
             for index, trial, _ in jobs:
                 if summary.rows[index] is None:
                     _clear(out / trial.stem, keep_complete=True)
+        combined.abort()
         summary.write()
         _clear_temporaries(out)
         raise
-    _write_combined(out, summary)
+    combined.close()
     summary.write()
     return summary.frame()
 
