@@ -815,6 +815,37 @@ def parse(*words: str) -> argparse.Namespace:
     return parser.parse_args(list(words))
 
 
+def test_on_a_terminal_a_bar_shows_done_failed_rate_and_time_left(monkeypatch):
+    import io
+    import types
+
+    import inducedgait.batch
+
+    clock = iter([100.0, 102.0, 104.0, 105.0, 106.0])
+    monkeypatch.setattr(
+        inducedgait.batch, "time", types.SimpleNamespace(monotonic=lambda: next(clock))
+    )
+    terminal, lines = io.StringIO(), io.StringIO()
+    printer = inducedgait.batch._Printer(terminal, lines)  # starts at 100 s
+    row = {"status": "ok", "reused": False, "trial": "a", "elapsed_total": 0.5, "error": ""}
+    printer(row, 1, 4)  # at 102 s: 1 run in 2 s, 3 to go
+    printer({**row, "trial": "b", "status": "failed", "error": "b.csv: bad"}, 2, 4)  # 104 s
+    printer({**row, "trial": "c", "reused": True}, 3, 4)  # 105 s: reused, not a run
+    printer.close()
+    shown = [part.rstrip() for part in terminal.getvalue().replace("\n", "\r").split("\r") if part]
+    assert shown == [
+        "[#####...............] 1/4 done, 0 failed, 0.5 trials/s, 00:06 left",
+        "[2/4] failed b: b.csv: bad",  # above the bar, which stays
+        "[##########..........] 2/4 done, 1 failed, 0.5 trials/s, 00:04 left",
+        "[###############.....] 3/4 done, 1 failed, 0.4 trials/s, 00:02 left",
+    ]
+    assert lines.getvalue() == ""
+    # Not a terminal: one plain line per trial.
+    plain = inducedgait.batch._Printer(None, lines)
+    plain(row, 1, 12)
+    assert lines.getvalue() == "[ 1/12] ok a (0.50 s)\n"
+
+
 @needs_pyarrow
 def test_the_command_prints_a_line_per_trial_and_exits_1_on_a_failed_trial(tmp_path, capsys):
     write_trials(tmp_path / "in", 2)
