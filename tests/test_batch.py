@@ -749,7 +749,7 @@ def test_ctrl_c_stops_a_local_cluster_batch_with_one_line_and_nothing_partial(tm
         stdout, stderr = process.communicate(timeout=60)
     finally:
         process.kill()
-    assert process.returncode == 130
+    assert process.returncode == 130, (process.returncode, stdout[-1000:], stderr[-1000:])
     lines = stderr.splitlines()
     assert len(lines) == 1, stderr  # no worker died with a traceback
     assert lines[0].startswith("interrupted after "), stderr
