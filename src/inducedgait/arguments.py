@@ -6,8 +6,11 @@ import argparse
 import math
 from collections.abc import Callable
 
+from .pipeline import CONTACT_MODELS
+
 __all__ = [
     "SIDES",
+    "add_analysis_options",
     "add_lab_options",
     "add_signal_options",
     "cutoff",
@@ -172,4 +175,42 @@ def add_signal_options(parser: argparse.ArgumentParser) -> None:
         type=non_negative,
         default=20.0,
         help="vertical force above which the foot is pinned at the CoP (default 20)",
+    )
+
+
+def add_analysis_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--contact`` (foot-ground model), ``--muscles`` and ``--belt-speed`` (m/s).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser()
+    >>> add_analysis_options(parser)
+    >>> options = parser.parse_args(["--contact", "mtp"])
+    >>> options.contact, options.muscles, options.belt_speed
+    ('mtp', None, None)
+    """
+
+    parser.add_argument(
+        "--contact",
+        choices=CONTACT_MODELS,
+        default="cop",
+        help="foot-ground contact in stance: pin at the CoP (default), at the ankle or mtp, "
+        "a weld, or none",
+    )
+    parser.add_argument(
+        "--muscles",
+        metavar="NAME|FILE.toml",
+        help="muscles as sources: 'soleus-gastrocnemius' (the paper's example) or a TOML file "
+        "with [muscles.*] tables",
+    )
+    parser.add_argument(
+        "--belt-speed",
+        metavar="M/S",
+        type=finite,
+        help="treadmill belt speed for powers in the belt's frame (default: detected; 0: lab)",
     )

@@ -46,7 +46,8 @@ row)`` task (STYLE §6): it writes ``out/<trial stem>/`` and returns what it wro
   ``normalised_over`` says ``whole trial`` there and in ``summary.csv``.
 
 Heel strikes are the rising edges of the result's ``contact``, at the midpoint between the two
-frames that bracket each edge (the rule of ``events.stance_events`` for a boolean contact).
+frames that bracket each edge (:func:`~inducedgait.events.stance_events`), and the cycles are
+resampled by :func:`~inducedgait.events.normalise`.
 """
 
 from __future__ import annotations
@@ -74,8 +75,16 @@ from typing import Any, TextIO
 import numpy as np
 import pandas as pd
 
-from .arguments import SIDES, add_lab_options, add_signal_options, finite, positive, positive_whole
+from .arguments import (
+    SIDES,
+    add_analysis_options,
+    add_lab_options,
+    add_signal_options,
+    positive,
+    positive_whole,
+)
 from .errors import InducedGaitError, InputError
+from .events import normalise, stance_events
 from .io import LAB_SUFFIXES, read_trial
 from .io.results import write_csv_atomic, write_tables_atomic
 from .pipeline import CONTACT_MODELS, MUSCLE_PRESETS, analyze, tables
@@ -527,37 +536,13 @@ def _digest(trial: Path, settings: TrialSettings) -> str:
     return hashlib.sha256(json.dumps(record, sort_keys=True).encode()).hexdigest()
 
 
-def _heel_strikes(time_: np.ndarray, contact: np.ndarray) -> np.ndarray:
-    """Times of the contact's rising edges, midway between the two frames that bracket each.
-
-    To be replaced by ``events.stance_events(time, contact)[0]`` (NaN-free part): the same rule.
-    """
-    contact = np.asarray(contact, dtype=bool)
-    rising = np.flatnonzero(~contact[:-1] & contact[1:])
-    return 0.5 * (time_[rising] + time_[rising + 1])
-
-
-def _normalise(
-    time_: np.ndarray, values: np.ndarray, start: float, end: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Linear interpolation of ``values`` along its first axis on 0 … 100 % of start … end.
-
-    To be replaced by ``events.normalise``: the same interpolation for finite values.
-    """
-    sample = np.linspace(start, end, N_SAMPLES)
-    i_frame = np.clip(np.searchsorted(time_, sample, side="right") - 1, 0, time_.size - 2)
-    weight = (sample - time_[i_frame]) / (time_[i_frame + 1] - time_[i_frame])
-    weight = weight.reshape((-1,) + (1,) * (values.ndim - 1))
-    resampled = (1.0 - weight) * values[i_frame] + weight * values[i_frame + 1]
-    return np.linspace(0.0, 100.0, N_SAMPLES), resampled
-
-
 def _normalised_table(result, trial: str):
     """The trial's part of the combined dataset (a pyarrow Table), its cycles and their span."""
     import pyarrow as pa
 
     time_ = result["time"].values
-    strikes = _heel_strikes(time_, result["contact"].values)
+    strikes = stance_events(time_, result["contact"].values)[0]
+    strikes = strikes[np.isfinite(strikes)]  # NaN: a stance already under way at the start
     cycles = [(float(a), float(b)) for a, b in itertools.pairwise(strikes)]
     over = "gait cycle"
     if not cycles:
@@ -591,7 +576,7 @@ def _normalised_table(result, trial: str):
     per_cycle = n_source * n_column * N_SAMPLES
     parts = []
     for start, end in cycles:
-        percent, resampled = _normalise(time_, values, start, end)
+        percent, resampled = normalise(time_, values, start, end, n_samples=N_SAMPLES)
         parts.append(resampled.transpose(1, 2, 0).ravel())  # source, column, sample
     n_rows = per_cycle * len(cycles)
     column = np.tile(np.repeat(np.arange(n_column), N_SAMPLES), n_source * len(cycles))
@@ -1327,30 +1312,12 @@ def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
     )
     add_lab_options(parser, forces=False)
     add_signal_options(parser)
-    parser.add_argument(
-        "--belt-speed",
-        metavar="M/S",
-        type=finite,
-        help="treadmill belt speed for powers in the belt's frame (default: detected; 0: lab)",
-    )
+    add_analysis_options(parser)
     parser.add_argument(
         "--contralateral",
         choices=CONTRALATERAL_KEYWORDS,
         help="the other leg of every trial: 'other-side' of the same C3D/TRC file, or "
         "'half-cycle': this leg's own half a gait cycle later (a file per trial: --settings)",
-    )
-    parser.add_argument(
-        "--contact",
-        choices=CONTACT_MODELS,
-        default="cop",
-        help="foot-ground contact in stance: pin at the CoP (default), at the ankle or mtp, "
-        "a weld, or none",
-    )
-    parser.add_argument(
-        "--muscles",
-        metavar="NAME|FILE.toml",
-        help="muscles as sources: 'soleus-gastrocnemius' (the paper's example) or a TOML file "
-        "with [muscles.*] tables",
     )
     parser.add_argument(
         "--validate",

@@ -16,14 +16,13 @@ from typing import NoReturn
 
 import pandas as pd
 
-from .arguments import add_lab_options, add_signal_options, finite, positive
+from .arguments import add_analysis_options, add_lab_options, add_signal_options, finite, positive
 from .batch import add_batch_arguments, batch_command
 from .errors import InducedGaitError, InputError
 from .io import LAB_SUFFIXES, read_trial
 from .io.results import write_tables_atomic
 from .io.walking import WALKING_BODY_MASS, walking_trials
 from .pipeline import (
-    CONTACT_MODELS,
     MODEL_KINDS,
     analyze,
     inverse,
@@ -74,13 +73,7 @@ def _add_leg_options(parser: argparse.ArgumentParser) -> None:
         help="one-leg (default, the paper's) or bilateral: HAT and both legs, the other leg "
         "from --contralateral",
     )
-    parser.add_argument(
-        "--contact",
-        choices=CONTACT_MODELS,
-        default="cop",
-        help="foot-ground contact in stance: pin at the CoP (default), at the ankle or mtp, "
-        "a weld, or none",
-    )
+    add_analysis_options(parser)
     parser.add_argument(
         "--contralateral",
         metavar="OTHER.csv|other-side|half-cycle",
@@ -89,21 +82,9 @@ def _add_leg_options(parser: argparse.ArgumentParser) -> None:
         "'half-cycle': this leg's own, half a gait cycle later",
     )
     parser.add_argument(
-        "--muscles",
-        metavar="NAME|FILE.toml",
-        help="muscles as sources: 'soleus-gastrocnemius' (the paper's example) or a TOML file "
-        "with [muscles.*] tables",
-    )
-    parser.add_argument(
         "--per-unit",
         action="store_true",
         help="induced accelerations per N m of each joint moment and per N of muscle force",
-    )
-    parser.add_argument(
-        "--belt-speed",
-        metavar="M/S",
-        type=finite,
-        help="treadmill belt speed for powers in the belt's frame (default: detected; 0: lab)",
     )
 
 
