@@ -196,13 +196,16 @@ def constraints(
     sign = np.zeros((len(segment), 2, n_frames))
     sign[:n_joint_rows, 0], sign[:n_joint_rows, 1] = 1.0, -1.0
     sign[n_joint_rows:, 0] = active[n_joint_rows:]
-    # Frames last and contiguous before gathering: strided gathers cost more than the copy.
+    # Frames last and contiguous, then one subtraction per row end (a fancy-indexed gather of
+    # them all costs ~6x more).
     point = np.ascontiguousarray(
         np.concatenate([joint_position, contact_position], axis=1).transpose(1, 2, 0)
     )
-    lever = (
-        point[point_of_row][:, None] - np.ascontiguousarray(com.transpose(1, 2, 0))[segment_array]
-    )
+    centre = np.ascontiguousarray(com.transpose(1, 2, 0))
+    lever = np.empty((len(segment), 2, 2, n_frames))
+    for r, (row_point, ends) in enumerate(zip(point_of_row, segment_array, strict=True)):
+        for e, s in enumerate(ends):
+            np.subtract(point[row_point], centre[s], out=lever[r, e])
     component_array = np.array(component, dtype=int)
     lever[component_array == ROTATION] = 0.0
     return Constraints(
@@ -240,10 +243,17 @@ def velocity_terms(constraint: Constraints, omega: np.ndarray) -> np.ndarray:
     >>> velocity_terms(c, np.array([[2.0, 1.0, 0.0, 0.0]]))[:2, 0].tolist()  # ankle: 1² - 2²
     [-3.0, -3.0]
     """
-    weight = constraint.sign * (np.ascontiguousarray(omega.T) ** 2)[constraint.segment]
-    axis = np.minimum(constraint.component, Y)
-    lever = constraint.lever[np.arange(axis.size), :, axis]
-    return np.einsum("ref,ref->rf", weight, lever)
+    squared = np.ascontiguousarray(omega.T) ** 2  # (n_segments, n_frames)
+    gamma = np.zeros(constraint.active.shape)
+    # Row by row on contiguous blocks (fancy-indexed gathers of them all cost several times more).
+    for r, (component, ends) in enumerate(
+        zip(constraint.component, constraint.segment, strict=True)
+    ):
+        if component == ROTATION:
+            continue
+        for e, s in enumerate(ends):
+            gamma[r] += constraint.sign[r, e] * squared[s] * constraint.lever[r, e, component]
+    return gamma
 
 
 def assemble_system(
