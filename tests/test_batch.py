@@ -657,7 +657,30 @@ def test_a_local_cluster_gives_the_numbers_of_analyze_and_isolates_a_bad_trial(t
         for name in OUTPUTS:
             assert (out / trial.stem / name).read_bytes() == (folder / name).read_bytes()
     combined = pd.read_parquet(out / "combined.parquet")
-    assert sorted(combined.trial.unique()) == ["squat0", "squat1", "squat2"]
+    # In the order given, whichever worker finished first.
+    assert list(dict.fromkeys(combined.trial)) == ["squat0", "squat1", "squat2"]
+
+
+@needs_dask
+def test_the_combined_dataset_keeps_the_trials_order_not_the_finishing_order(tmp_path, cluster):
+    address, _ = cluster
+    folder = tmp_path / "in"
+    folder.mkdir()
+    trials = []
+    for name, duration in (("long", 12.0), ("short1", 1.0), ("short2", 1.0), ("short3", 1.0)):
+        example_trial(duration=duration).to_csv(folder / f"{name}.csv", index=False)
+        trials.append(folder / f"{name}.csv")
+    finished = []
+    run_batch(
+        trials,
+        tmp_path / "out",
+        body_mass=70.0,
+        scheduler=address,
+        progress=lambda row, n_done, n_trials: finished.append(row["trial"]),
+    )
+    combined = pd.read_parquet(tmp_path / "out" / "combined.parquet")
+    assert list(dict.fromkeys(combined.trial)) == ["long", "short1", "short2", "short3"]
+    assert finished[0] != "long"  # the other worker finished the short ones first
 
 
 @needs_dask
