@@ -275,7 +275,7 @@ def read_other_leg(path: str | os.PathLike[str]) -> Model:
     data = read_toml(path)
     segments = data.get("segments")
     if isinstance(segments, Mapping):
-        suffix = next((n[-2:] for n in segments if n in _OTHER_LEG_SEGMENTS), "_l")
+        suffix = _suffix(segments) or "_l"
         merged = {
             name: _with_defaults(segments, name + suffix) if name != "hat" else table
             for name, table in segments.items()
@@ -314,8 +314,11 @@ def other_leg_suffix(path: str | os.PathLike[str]) -> str | None:
     '_r'
     """
     segments = read_toml(path).get("segments")
-    if not isinstance(segments, Mapping):
-        return None
+    return _suffix(segments) if isinstance(segments, Mapping) else None
+
+
+def _suffix(segments: Mapping[str, Any]) -> str | None:
+    """``"_l"`` or ``"_r"`` after the other leg's tables among `segments`, None without them."""
     return next((name[-2:] for name in segments if name in _OTHER_LEG_SEGMENTS), None)
 
 
