@@ -11,6 +11,7 @@ from .pipeline import CONTACT_MODELS
 __all__ = [
     "SIDES",
     "add_analysis_options",
+    "add_body_options",
     "add_lab_options",
     "add_signal_options",
     "cutoff",
@@ -110,6 +111,31 @@ def positive_whole(text: str) -> int:
 
 #: The legs a C3D or TRC file can be read for.
 SIDES = ("right", "left")
+
+
+def add_body_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--model MODEL.toml`` or (not both) ``--body-mass KG`` for Winter's table.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's parser.
+
+    Examples
+    --------
+    >>> parser = argparse.ArgumentParser()
+    >>> add_body_options(parser)
+    >>> parser.parse_args(["--body-mass", "70"]).body_mass
+    70.0
+    """
+    body = parser.add_mutually_exclusive_group()
+    body.add_argument("--model", metavar="MODEL.toml", help="segment parameters (DESIGN §2)")
+    body.add_argument(
+        "--body-mass",
+        metavar="KG",
+        type=positive,
+        help="scale Winter's (2009) table to this body mass and the trial's segment lengths",
+    )
 
 
 def add_lab_options(parser: argparse.ArgumentParser, *, forces: bool = True) -> None:

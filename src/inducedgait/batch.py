@@ -78,9 +78,9 @@ import pandas as pd
 from .arguments import (
     SIDES,
     add_analysis_options,
+    add_body_options,
     add_lab_options,
     add_signal_options,
-    positive,
     positive_whole,
 )
 from .errors import InducedGaitError, InputError
@@ -1007,25 +1007,23 @@ class _Combined:
     """``combined.parquet``, written while the batch runs.
 
     A trial's part is appended as soon as it and every trial before it (in the order given)
-    have their rows, so the table keeps the trials' order and little is left to do when the
-    last one finishes; the file is renamed into place by :meth:`close` only.
+    have their rows in the summary, so the table keeps the trials' order and little is left
+    to do when the last one finishes; the file is renamed into place by :meth:`close` only.
     """
 
-    def __init__(self, out: Path, n_trials: int) -> None:
+    def __init__(self, out: Path, summary: _Summary) -> None:
         self.out = out
-        self.rows: list[dict | None] = [None] * n_trials
+        self.rows = summary.rows
         self.next = 0
         self.temporary = _temporary(out / "combined.parquet")
         self.handle = None
         self.writer = None
 
-    def add(self, index: int, row: dict) -> None:
-        """Take trial `index`'s row; append every part that is now next in order."""
+    def append_ready(self) -> None:
+        """Append every part that is now next in order."""
         import pyarrow.parquet as pq
 
-        self.rows[index] = row
         while self.next < len(self.rows) and (done := self.rows[self.next]) is not None:
-            self.rows[self.next] = {}  # appended: keep nothing
             self.next += 1
             if done["status"] != "ok":
                 continue
@@ -1222,14 +1220,14 @@ def run_batch(
     out.mkdir(parents=True, exist_ok=True)
     _clear_temporaries(out)
     summary = _Summary(out / "summary.csv", paths, validate)
-    combined = _Combined(out, len(paths))
+    combined = _Combined(out, summary)
     n_done = 0
 
     def finish(index: int, row: dict) -> None:
         nonlocal n_done
         n_done += 1
         summary.add(index, row)
-        combined.add(index, row)
+        combined.append_ready()
         if progress is not None:
             progress(row, n_done, len(paths))
 
@@ -1293,14 +1291,7 @@ def add_batch_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--out", metavar="DIR", required=True, help="output folder: one subfolder per trial"
     )
-    body = parser.add_mutually_exclusive_group()
-    body.add_argument("--model", metavar="MODEL.toml", help="segment parameters (DESIGN §2)")
-    body.add_argument(
-        "--body-mass",
-        metavar="KG",
-        type=positive,
-        help="scale Winter's (2009) table to this body mass and each trial's segment lengths",
-    )
+    add_body_options(parser)
     parser.add_argument(
         "--settings",
         "--body-mass-from",

@@ -16,7 +16,13 @@ from typing import NoReturn
 
 import pandas as pd
 
-from .arguments import add_analysis_options, add_lab_options, add_signal_options, finite, positive
+from .arguments import (
+    add_analysis_options,
+    add_body_options,
+    add_lab_options,
+    add_signal_options,
+    finite,
+)
 from .batch import add_batch_arguments, batch_command
 from .errors import InducedGaitError, InputError
 from .io import LAB_SUFFIXES, read_trial
@@ -51,14 +57,7 @@ def _add_trial_options(parser: argparse.ArgumentParser, *, out: str) -> None:
         "trial", metavar="TRIAL", help="trial table (.csv, DESIGN §2), or a .c3d or .trc file"
     )
     add_lab_options(parser)
-    body = parser.add_mutually_exclusive_group()
-    body.add_argument("--model", metavar="MODEL.toml", help="segment parameters (DESIGN §2)")
-    body.add_argument(
-        "--body-mass",
-        metavar="KG",
-        type=positive,
-        help="scale Winter's (2009) table to this body mass and the trial's segment lengths",
-    )
+    add_body_options(parser)
     add_signal_options(parser)
     parser.add_argument("--start", metavar="S", type=finite, help="analyse from this time on")
     parser.add_argument("--end", metavar="S", type=finite, help="analyse up to this time")
