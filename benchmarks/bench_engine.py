@@ -11,11 +11,12 @@ and ratios against the baseline measured in the same run).
 * engine: ``induced_accelerations`` (levers, right-hand sides, sparse Schur-complement
   Cholesky, frames-first results);
 * analyze: the whole ``inducedgait.analyze`` from a trial table (plausibility checks,
-  filtering, kinematics, contact states, power, labelled Dataset), on the package's synthetic
-  walk of 36 strides (3,961 frames at 100 Hz, one stance every 110 frames, its joint moments
-  given as columns so that, like the engine's rows, no inverse dynamics is timed): random
+  filtering, kinematics, contact states, power, labelled Dataset) on a 10,000-frame trial: the
+  package's synthetic walk of 91 strides at 100 Hz on a treadmill (its forward speed taken out
+  of every x, as a treadmill's belt does; 100 s, one stance every 110 frames), its joint moments
+  given as columns so that, like the engine's rows, no inverse dynamics is timed. Random
   postures are no person's walk, which the checks refuse, and they have no stances, whose
-  per-stance filtering and derivatives are much of the cost.
+  per-stance work is part of the cost.
 
 After the table, "where the time goes" times the stages of that ``analyze()`` call on the same
 walk by calling them directly: reading the table, the filter, the spline fit and its
@@ -26,6 +27,8 @@ working when ``analysis`` is reorganised; what ``analyze()`` does around them (o
 contact, belt speed, the labelled Dataset and its notes) cannot be called separately and is
 printed as the remainder. The stages and the whole call are timed in turns, each a median, so
 that a load on a shared machine hits them alike; the remainder still carries their noise.
+Last, "the method's floor": the three stages no analysis can skip (the low-pass, the spline
+derivatives, the engine), against which the whole call is given as a ratio.
 """
 
 from __future__ import annotations
@@ -58,8 +61,9 @@ from inducedgait.io.table import trial_from_frame  # noqa: E402
 from inducedgait.synthetic.walking import walking_model, walking_trials  # noqa: E402
 
 N_FRAMES = 10_000
-#: Strides of the synthetic walk that analyze() is timed on (3,961 frames).
-WALK_STRIDES = 36
+#: Frames of the trial that analyze() is timed on, and the strides of the walk it is cut from.
+WALK_FRAMES = 10_000
+WALK_STRIDES = 91
 N_BASELINE = 1_000
 REPEATS = 7
 LENGTHS = {"foot": 0.15, "shank": 0.43, "thigh": 0.44, "hat": 0.52}
@@ -178,12 +182,16 @@ def median_times_interleaved(calls: dict, repeats: int = REPEATS) -> dict[str, f
 
 
 def walk_table() -> tuple[pd.DataFrame, Model]:
-    """The synthetic walk's right leg (36 strides) with its joint moments as columns."""
+    """The synthetic walk's right leg on a treadmill, 10,000 frames, joint moments as columns."""
     table, _ = walking_trials(strides=WALK_STRIDES)
-    # Start 20 m behind the origin: the whole walk then stays within a lab's ±50 m.
+    table = table.iloc[:WALK_FRAMES].copy()
+    # On a treadmill the body stays in place and the stance foot moves back with the belt:
+    # take the walk's mean forward speed out of every x (100 s of walking stays within a lab).
+    time_ = table["time"].to_numpy()
+    speed = (table["hip_x"].iloc[-1] - table["hip_x"].iloc[0]) / (time_[-1] - time_[0])
     for column in table.columns:
         if column.endswith("_x"):
-            table[column] -= 20.0
+            table[column] -= speed * time_
     model = walking_model()
     moments = analyze(table, model).joint_moment
     for joint in ("ankle", "knee", "hip"):
@@ -193,8 +201,9 @@ def walk_table() -> tuple[pd.DataFrame, Model]:
 
 def stage_times(
     table: pd.DataFrame, model: Model, cutoff: float
-) -> tuple[list[tuple[str, float]], float]:
-    """Median seconds of the stages of ``analyze()`` called directly, and of the whole call."""
+) -> tuple[list[tuple[str, float]], float, float]:
+    """Median seconds of the stages of ``analyze()`` called directly, of the whole call, and of
+    the method's floor (low-pass, spline derivatives and engine)."""
     trial = trial_from_frame(table, source="<DataFrame>")
     time_ = trial.time
     points = np.stack([trial.points[name] for name in model.points], axis=1)
@@ -228,27 +237,33 @@ def stage_times(
         "analyze": lambda: analyze(table, model, cutoff=cutoff),
     }
     t = median_times_interleaved(calls)
-    return [
-        ("read and check the table (trial_from_frame)", t["read"]),
-        ("filter the points (lowpass)", t["filter"]),
-        ("quintic spline fit, 1st and 2nd derivatives", t["spline"]),
-        (
-            "CoMs, angles, gathers (rest of segment_kinematics)",
-            t["kinematics"] - t["filter"] - t["spline"],
-        ),
-        ("constraints: rows and levers", t["levers"]),
-        ("right-hand sides of the sources (source_loads)", t["loads"]),
-        (
-            "solve, frames-first results (rest of the engine)",
-            t["engine"] - t["levers"] - t["loads"],
-        ),
-        ("power (segment_power)", t["power"]),
-        ("plausibility checks (check_trial)", t["checks"]),
-    ], t["analyze"]
+    return (
+        [
+            ("read and check the table (trial_from_frame)", t["read"]),
+            ("filter the points (lowpass)", t["filter"]),
+            ("quintic spline fit, 1st and 2nd derivatives", t["spline"]),
+            (
+                "CoMs, angles, gathers (rest of segment_kinematics)",
+                t["kinematics"] - t["filter"] - t["spline"],
+            ),
+            ("constraints: rows and levers", t["levers"]),
+            ("right-hand sides of the sources (source_loads)", t["loads"]),
+            (
+                "solve, frames-first results (rest of the engine)",
+                t["engine"] - t["levers"] - t["loads"],
+            ),
+            ("power (segment_power)", t["power"]),
+            ("plausibility checks (check_trial)", t["checks"]),
+        ],
+        t["analyze"],
+        t["filter"] + t["spline"] + t["engine"],
+    )
 
 
-def print_breakdown(stages: list[tuple[str, float]], t_analyze: float, n_frames: int) -> None:
-    """The stages, and the rest of analyze(), in us/frame and % of the whole."""
+def print_breakdown(
+    stages: list[tuple[str, float]], t_analyze: float, t_floor: float, n_frames: int
+) -> None:
+    """The stages, the rest of analyze() and the method's floor, in us/frame and % of the whole."""
     rest = t_analyze - sum(seconds for _, seconds in stages)
     rows = [
         *stages,
@@ -263,6 +278,11 @@ def print_breakdown(stages: list[tuple[str, float]], t_analyze: float, n_frames:
     print(f"{'stage':<56} {'us/frame':>9} {'%':>6}")
     for name, seconds in rows:
         print(f"{name:<56} {seconds / n_frames * 1e6:9.3f} {100 * seconds / t_analyze:6.1f}")
+    print(
+        f"{'the floor: low-pass + spline derivatives + engine':<56} "
+        f"{t_floor / n_frames * 1e6:9.3f} {100 * t_floor / t_analyze:6.1f}"
+        f"   (analyze() = {t_analyze / t_floor:.2f}x the floor)"
+    )
 
 
 def main() -> None:
@@ -304,7 +324,7 @@ def main() -> None:
         ("baseline: per-frame loop, 20x20 solve", t_loop),
         ("batched dense numpy.linalg.solve", t_dense),
         ("engine: sparse Schur-complement Cholesky", t_engine),
-        (f"analyze(), synthetic walk of {n_walk} frames", t_analyze),
+        (f"analyze(), treadmill walk of {n_walk} frames", t_analyze),
     ):
         print(f"{name:<44} {seconds * 1e6:9.3f} {1 / seconds:11.0f} {t_loop / seconds:7.1f}x")
     print_breakdown(*stage_times(table, walker, 6.0), n_walk)
