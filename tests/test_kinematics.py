@@ -2,11 +2,13 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 from numpy.testing import assert_allclose, assert_array_equal
 
 from inducedgait.core.kinematics import (
+    _unwrap,
     differentiate,
     first_and_second_derivative,
     lowpass,
@@ -183,3 +185,19 @@ def test_run_velocity_differentiates_each_run_alone():
     # exactly: round-off only.
     assert_allclose(run_velocity(values, time, active, 6.0), expected, atol=1e-9)
     assert_allclose(run_velocity(values, time, active, None), expected, atol=1e-9)
+
+
+@given(
+    steps=arrays(
+        float,
+        st.tuples(st.integers(1, 40), st.integers(1, 3)),
+        elements=st.sampled_from([0.0, -0.0, 0.5, -0.5, 3.0, -3.0, 3.2, -3.2, np.pi, -np.pi]),
+    )
+)
+@example(steps=np.array([[-0.0, 0.5], [-0.0, -0.5]]))  # -0.0 after the first frame: 0.0
+def test_unwrap_gives_numpys_values_and_signs_of_zero(steps):
+    angle = np.cumsum(steps, axis=0)  # steps below, at and above pi; runs of -0.0 stay -0.0
+    expected = np.unwrap(angle, axis=0)
+    unwrapped = _unwrap(angle)
+    np.testing.assert_array_equal(unwrapped, expected)
+    np.testing.assert_array_equal(np.signbit(unwrapped), np.signbit(expected))

@@ -362,7 +362,7 @@ def segment_kinematics(
         else com_offset
     )
     com_position = proximal + fraction[..., None] * axis + offset[..., None] * normal
-    angle = np.unwrap(np.arctan2(axis[..., 1], axis[..., 0]), axis=0)
+    angle = _unwrap(np.arctan2(axis[..., 1], axis[..., 0]))
     n_frames, n_segments = angle.shape[0], angle.shape[-1]
     # One spline through every CoM coordinate and angle: velocities and accelerations at once.
     stacked = np.concatenate(
@@ -385,3 +385,25 @@ def segment_kinematics(
         alpha=alpha,
         joint_position=joint_position,
     )
+
+
+def _unwrap(angle: np.ndarray) -> np.ndarray:
+    """``numpy.unwrap(angle, axis=0)``, the same values, without its passes where they change none.
+
+    Where no step between frames reaches π (a segment turning less than half a turn per frame:
+    every trial at a gait lab's rates) its corrections are all zero, and it adds them to every
+    frame but the first: an angle of −0.0 there becomes 0.0, as here.
+
+    Examples
+    --------
+    >>> angle = np.array([[3.0], [-3.0], [-0.0]])  # a wrap: numpy.unwrap itself
+    >>> bool(np.array_equal(_unwrap(angle), np.unwrap(angle, axis=0)))
+    True
+    >>> _unwrap(np.array([-0.0, -0.0])).tolist()
+    [-0.0, 0.0]
+    """
+    if not (np.abs(np.diff(angle, axis=0)) < np.pi).all():
+        return np.unwrap(angle, axis=0)
+    unwrapped = angle.copy()
+    unwrapped[1:] += 0.0
+    return unwrapped
