@@ -392,6 +392,62 @@ def test_a_spike_of_three_frames_is_one_and_a_longer_excursion_is_none(walk):
     assert "in frames 40–42, left as they are" in note
 
 
+def test_the_running_median_is_scipys_median_filter_to_the_bit():
+    """The selection network against scipy's filter: every 0/1 window (a comparison network
+    that selects the median of all of them selects it of any values, the 0-1 principle), and
+    random signals with ties, at the edges and as short as one window."""
+    from scipy.ndimage import median_filter
+
+    from inducedgait.analysis.checks import SPIKE_FRAMES, _median_of_7
+
+    width = 2 * SPIKE_FRAMES + 1
+    windows = np.array(np.meshgrid(*[[0.0, 1.0]] * width)).reshape(width, -1)
+    assert np.array_equal(_median_of_7(windows)[0], np.median(windows, axis=0))
+    rng = np.random.default_rng(7)
+    for n_frames in (width, width + 1, 50, 2001):
+        for values in (
+            rng.integers(0, 4, size=(n_frames, 12)).astype(float),  # many ties
+            rng.normal(size=(n_frames, 3)),
+        ):
+            padded = np.pad(values, ((SPIKE_FRAMES, SPIKE_FRAMES), (0, 0)), mode="edge")
+            expected = median_filter(values, size=(width, 1), mode="nearest")
+            assert np.array_equal(_median_of_7(padded), expected)
+
+
+def test_spikes_are_found_across_the_blocks_of_the_running_median(walk):
+    """Spikes at a trial's ends, at a block's edges and in the grf: the frames and sizes of a
+    frame-by-frame running median (scipy's filter), whatever the blocks."""
+    from scipy.ndimage import median_filter
+
+    from inducedgait.analysis import checks
+
+    trial = load_trial(walk[0])
+    n_frames = trial.n_frames
+    points = {name: values.copy() for name, values in trial.points.items()}
+    grf = trial.grf.copy()
+    for frame in (1, 5, 6, 7, 8, 9, 12, 63, n_frames - 2):  # 5–9: too long for a spike
+        points["knee"][frame, frame % 2] += 0.2
+    for frame in (2, 9, 10, 64, n_frames - 3):
+        grf[frame, 1] += 1000.0
+    spiked = replace(trial, points=points, grf=grf)
+    signals = [*((v, checks.SPIKE_POSITION) for v in points.values()), (grf, checks.SPIKE_FORCE)]
+    expected = []
+    for values, threshold in signals:
+        running = median_filter(values, size=(7, 1), mode="nearest")
+        expected.append(checks._short_runs((np.abs(values - running) > threshold).any(axis=1)))
+    knee = list(points).index("knee")
+    assert expected[knee].sum() == 4 and expected[-1].sum() == 5  # the frames above but 5–9
+    saved = checks._SPIKE_BLOCK
+    try:
+        for block in (8, 9, 10, 64, saved):
+            checks._SPIKE_BLOCK = block
+            for got, want in zip(checks._spikes(signals), expected, strict=True):
+                assert np.array_equal(got, want)
+            assert len(check_trial(spiked, Options())[1]) == 2
+    finally:
+        checks._SPIKE_BLOCK = saved
+
+
 # --- the model and the options -----------------------------------------------------------------
 
 

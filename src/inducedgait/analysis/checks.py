@@ -232,6 +232,24 @@ def _unit_hint(typical: float, plausible: tuple[float, float], unit: str) -> str
     return f"; in {' or '.join(units)}? (the trial table is in {unit})" if units else ""
 
 
+def _median_within(values: np.ndarray, low: float, high: float) -> bool:
+    """Whether ``low <= np.median(values) <= high``.
+
+    The median of values that all lie within the range lies within it (the mean of two of them,
+    rounded), so the partition is needed only where some value lies outside (or is NaN).
+    """
+    if low <= values.min() and values.max() <= high:
+        return True
+    return low <= float(np.median(values)) <= high
+
+
+def _median_below(values: np.ndarray, bound: float) -> bool:
+    """Whether ``np.median(values) < bound``; the partition only where some value is below."""
+    if values.min() >= bound:
+        return False
+    return float(np.median(values)) < bound
+
+
 def _columns(trial: Trial) -> dict[str, tuple[np.ndarray, float, str]]:
     """Every checked column: values, bound and unit."""
     columns = {}
@@ -283,7 +301,15 @@ def _check_rate(trial: Trial, findings: _Findings, cutoff: float | None) -> bool
             f"cutoff {cutoff:g} Hz: below {MIN_CUTOFF:g} Hz the filter removes the gait itself "
             "(a stride lasts about a second; 6 Hz is usual)"
         )
-    step = float(np.median(np.diff(trial.time)))
+    steps = np.diff(trial.time)
+    # rate = 1 / median step lies within the rates of the shortest and the longest step.
+    if (
+        steps.min() > 0
+        and RATE_RANGE[0] <= 1.0 / steps.max()
+        and 1.0 / steps.min() <= RATE_RANGE[1]
+    ):
+        return True
+    step = float(np.median(steps))
     rate = 1.0 / step
     if RATE_RANGE[0] <= rate <= RATE_RANGE[1]:
         return True
@@ -299,20 +325,94 @@ def _check_rate(trial: Trial, findings: _Findings, cutoff: float | None) -> bool
     return False
 
 
-def _spikes(values: np.ndarray, threshold: float) -> np.ndarray:
-    """Frames of isolated spikes (runs of at most SPIKE_FRAMES) in a (n_frames, k) signal."""
-    from scipy.ndimage import median_filter
+#: A median of seven values as a selection network (N. Devillard 1998, ``opt_med7``): each
+#: step ``(i, j, keep)`` compares values i and j and leaves the smaller in i and the larger in j;
+#: ``"min"`` or ``"max"`` keeps only the one a later step uses. The median ends in 3.
+_MEDIAN_OF_7 = (
+    (0, 5, "both"),
+    (0, 3, "both"),
+    (1, 6, "both"),
+    (2, 4, "both"),
+    (0, 1, "max"),
+    (3, 5, "both"),
+    (2, 6, "both"),
+    (2, 3, "max"),
+    (3, 6, "min"),
+    (4, 5, "min"),
+    (1, 4, "both"),
+    (1, 3, "max"),
+    (3, 4, "min"),
+)
 
-    n_frames = values.shape[0]
-    width = 2 * SPIKE_FRAMES + 1
-    if n_frames < width:
-        return np.zeros(n_frames, dtype=bool)
-    finite = np.nan_to_num(values)
-    running = median_filter(finite, size=(width, 1), mode="nearest")
-    off = (np.abs(finite - running) > threshold).any(axis=1)
-    if not off.any():
-        return off
+
+def _median_of_7(window: np.ndarray) -> np.ndarray:
+    """The running median of seven frames of each column, where the window holds all seven.
+
+    Parameters
+    ----------
+    window : ndarray, shape (n_frames + 6, k)
+        Without NaN (a comparison with NaN selects nothing).
+
+    Returns
+    -------
+    ndarray, shape (n_frames, k)
+        Row i: the median of rows i … i + 6. With the edge rows repeated three times beyond each
+        end, the values of ``scipy.ndimage.median_filter(values, size=(7, 1), mode="nearest")``:
+        a median is one of the window's values, and a selection by comparisons (np.minimum,
+        np.maximum over the seven shifted copies, :data:`_MEDIAN_OF_7`) selects the same one,
+        in a fifth of the filter's time.
+    """
+    n_frames = window.shape[0] - 6
+    # Own buffers, so that every step writes in place.
+    shifted = [window[i : i + n_frames].copy() for i in range(7)]
+    spare = np.empty_like(shifted[0])
+    for i, j, keep in _MEDIAN_OF_7:
+        if keep == "min":
+            np.minimum(shifted[i], shifted[j], out=shifted[i])
+        elif keep == "max":
+            np.maximum(shifted[i], shifted[j], out=shifted[j])
+        else:
+            np.minimum(shifted[i], shifted[j], out=spare)
+            np.maximum(shifted[i], shifted[j], out=shifted[j])
+            shifted[i], spare = spare, shifted[i]
+    return shifted[3]
+
+
+#: Frames per block of the running median: its buffers stay small, in the cache (and in the
+#: allocator's free memory: fresh pages cost more than the comparisons).
+_SPIKE_BLOCK = 2048
+
+
+def _spikes(signals: list[tuple[np.ndarray, float]]) -> list[np.ndarray]:
+    """Frames of isolated spikes (runs of at most SPIKE_FRAMES) of each (n_frames, 2) signal.
+
+    A frame is off where a coordinate leaves its running median of 2 SPIKE_FRAMES + 1 frames
+    (the edge frames repeated) by more than the signal's threshold; the signals go through one
+    running median together.
+    """
+    n_frames = signals[0][0].shape[0]
+    if n_frames < 2 * SPIKE_FRAMES + 1:
+        return [np.zeros(n_frames, dtype=bool) for _ in signals]
+    reach = SPIKE_FRAMES  # the median of 7 frames (_median_of_7) reaches three each side
+    limits = np.repeat([threshold for _, threshold in signals], 2)
+    off = np.empty((len(signals), n_frames), dtype=bool)
+    for first in range(0, n_frames, _SPIKE_BLOCK):
+        last = min(first + _SPIKE_BLOCK, n_frames)
+        low, high = max(first - reach, 0), min(last + reach, n_frames)
+        window = np.concatenate([values[low:high] for values, _ in signals], axis=1)
+        if (low, high) != (first - reach, last + reach):
+            edges = ((low - first + reach, last + reach - high), (0, 0))
+            window = np.pad(window, edges, mode="edge")
+        np.nan_to_num(window, copy=False)
+        away = np.abs(window[reach:-reach] - _median_of_7(window)) > limits
+        off[:, first:last] = (away[:, 0::2] | away[:, 1::2]).T
+    return [_short_runs(frames) if frames.any() else frames for frames in off]
+
+
+def _short_runs(off: np.ndarray) -> np.ndarray:
+    """The runs of at most SPIKE_FRAMES frames of a mask, inside the trial."""
     # Only short runs are spikes; a long run is a jump or another signal (checked elsewhere).
+    n_frames = off.size
     padded = np.r_[False, off, False]
     edges = np.flatnonzero(np.diff(padded.astype(int)))
     spikes = np.zeros(n_frames, dtype=bool)
@@ -341,8 +441,11 @@ def _handle_spikes(trial: Trial, repair: bool) -> tuple[Trial, dict[str, np.ndar
     notes = []
     clean = {}
     points = dict(trial.points)
-    for point, values in trial.points.items():
-        spikes = _spikes(values, SPIKE_POSITION)
+    signals = [(values, SPIKE_POSITION) for values in trial.points.values()]
+    if trial.grf is not None:
+        signals.append((trial.grf, SPIKE_FORCE))
+    found = _spikes(signals)
+    for (point, values), spikes in zip(trial.points.items(), found, strict=False):
         clean[point] = _bridged(values, spikes) if spikes.any() else values
         if spikes.any():
             size = float(np.max(np.hypot(*(values - clean[point])[spikes].T)))
@@ -351,7 +454,7 @@ def _handle_spikes(trial: Trial, repair: bool) -> tuple[Trial, dict[str, np.ndar
                 points[point] = np.ascontiguousarray(clean[point])
     grf = trial.grf
     if grf is not None:
-        spikes = _spikes(grf, SPIKE_FORCE)
+        spikes = found[-1]
         if spikes.any():
             bridged = _bridged(grf, spikes)
             size = float(np.max(np.abs(grf - bridged)[spikes]))
@@ -383,15 +486,18 @@ def _check_jumps(trial: Trial, clean: dict[str, np.ndarray]) -> None:
     """
     step = np.diff(trial.time)
     for point, values in clean.items():
-        if not HEIGHT_RANGE[0] <= float(np.median(np.abs(values[:, 1]))) <= HEIGHT_RANGE[1]:
-            continue
-        distance = np.hypot(*np.diff(values, axis=0).T)
-        fast = distance / step > MAX_SPEED
-        if fast.any():
+        move = np.diff(values, axis=0)
+        # |dx| + |dy| is at least the distance: a move below half the limit is not fast, whatever
+        # the rounding, and needs no hypot (the costly part).
+        candidates = np.flatnonzero(np.abs(move).sum(axis=1) >= 0.5 * MAX_SPEED * step)
+        fast = np.zeros(step.size, dtype=bool)
+        fast[candidates] = np.hypot(*move[candidates].T) / step[candidates] > MAX_SPEED
+        if fast.any() and _median_within(np.abs(values[:, 1]), *HEIGHT_RANGE):
             i = int(np.argmax(fast))
+            distance = np.hypot(*move[i])
             raise InputError(
-                f"the {point} moves {distance[i]:.3g} m between frames {i} and {i + 1} "
-                f"({distance[i] / step[i]:.3g} m/s; {int(fast.sum())} such jump(s)); no body "
+                f"the {point} moves {distance:.3g} m between frames {i} and {i + 1} "
+                f"({distance / step[i]:.3g} m/s; {int(fast.sum())} such jump(s)); no body "
                 f"part moves faster than {MAX_SPEED:g} m/s: a marker swapped or relabelled, or "
                 "a coordinate frame changed? correct it, or cut those frames (--start, --end)",
                 file=trial.source,
@@ -413,6 +519,10 @@ def _lengths(trial: Trial) -> dict[str, np.ndarray]:
 def _check_geometry(trial: Trial, lengths: dict[str, np.ndarray]) -> None:
     """Refuse a segment whose two points coincide (or nearly) in some frame."""
     for name, length in lengths.items():
+        # The median is at most the longest frame: none is short where the shortest frame is
+        # longer than the limit with the longest in place of the median.
+        if length.min() >= max(MIN_LENGTH, MIN_LENGTH_FRACTION * length.max()):
+            continue
         median = float(np.median(length))
         short = length < max(MIN_LENGTH, MIN_LENGTH_FRACTION * median)
         if short.any():
@@ -433,10 +543,11 @@ def _check_direction(trial: Trial, findings: _Findings) -> bool:
     points = trial.points
     # Down the chain, point by point: one point in another unit cannot turn two of three.
     rises = [
-        float(np.median(points[upper][:, 1] - points[lower][:, 1]))
+        points[upper][:, 1] - points[lower][:, 1]
         for upper, lower in (("shoulder", "hip"), ("hip", "knee"), ("knee", "ankle"))
     ]
-    if sum(rise < 0 for rise in rises) >= 2:
+    if sum(_median_below(rise, 0.0) for rise in rises) >= 2:
+        rises = [float(np.median(rise)) for rise in rises]
         findings.add(
             f"y points down: the hip is {-rises[1]:.3g} m below the knee and the knee "
             f"{-rises[2]:.3g} m below the ankle (medians); y must point up (DESIGN §1): negate "
@@ -444,7 +555,7 @@ def _check_direction(trial: Trial, findings: _Findings) -> bool:
         )
         return False
     forward = points["mtp"][:, 0] - points["ankle"][:, 0]
-    if float(np.median(forward)) < 0:
+    if _median_below(forward, 0.0):
         findings.add(
             f"the foot points along −x (the mtp behind the ankle in {np.mean(forward < 0):.0%} "
             "of the frames): the subject walks towards −x, but x must point forward (DESIGN "
@@ -457,8 +568,8 @@ def _check_direction(trial: Trial, findings: _Findings) -> bool:
 def _check_heights(trial: Trial, findings: _Findings) -> None:
     """Each point's median height within a person's reach (units per point)."""
     for point, values in trial.points.items():
-        height = float(np.median(values[:, 1]))
-        if not HEIGHT_RANGE[0] <= height <= HEIGHT_RANGE[1]:
+        if not _median_within(values[:, 1], *HEIGHT_RANGE):
+            height = float(np.median(values[:, 1]))
             hint = _unit_hint(height, (0.0, HEIGHT_RANGE[1]), "m")
             findings.add(
                 f"column {point}_y: median height {height:.4g} m; a point of the body is "
@@ -475,14 +586,20 @@ def _check_lengths(lengths: dict[str, np.ndarray], findings: _Findings) -> None:
     """Each segment's median length within the human range, and steady over the trial."""
     for name, length in lengths.items():
         low, high = LENGTH_RANGES[name]
-        median = float(np.median(length))
-        if not low <= median <= high:
+        if not _median_within(length, low, high):
+            median = float(np.median(length))
             findings.add(
                 f"segment {_SEGMENT_NAMES[name]}: median length {median:.3g} m; a person's "
                 f"{name} is {low:g}–{high:g} m: points swapped (knee and ankle?), a point in "
                 "another unit, or the wrong marker?"
             )
             continue
+        # The percentiles lie within the shortest and longest frame, the median above the
+        # shortest: a spread within that is no finding (nor needs the percentiles).
+        shortest, longest = length.min(), length.max()
+        if shortest > 0 and (longest - shortest) / shortest <= LENGTH_SPREAD:
+            continue
+        median = float(np.median(length))
         short, long = np.percentile(length, [5, 95])
         if (long - short) / median > LENGTH_SPREAD:
             findings.add(
