@@ -506,16 +506,6 @@ def _check_jumps(trial: Trial, clean: dict[str, np.ndarray]) -> None:
             )
 
 
-def _lengths(trial: Trial) -> dict[str, np.ndarray]:
-    """Each one-leg segment's length per frame (where the trial has its points). Units: m."""
-    lengths = {}
-    for name, (proximal, distal) in ONE_LEG_POINTS.items():
-        if proximal in trial.points and distal in trial.points:
-            axis = trial.points[distal] - trial.points[proximal]
-            lengths[name] = np.hypot(axis[:, 0], axis[:, 1])
-    return lengths
-
-
 def _check_geometry(trial: Trial, lengths: dict[str, np.ndarray]) -> None:
     """Refuse a segment whose two points coincide (or nearly) in some frame."""
     for name, length in lengths.items():
@@ -695,7 +685,7 @@ def check_trial(trial: Trial, options: Options) -> tuple[Trial, list[str]]:
     trial, clean, notes = _handle_spikes(trial, options.repair_spikes)
     if plausible_rate:
         _check_jumps(trial, clean)
-    lengths = _lengths(trial)
+    lengths = trial.segment_lengths
     _check_geometry(trial, lengths)
     if _check_direction(trial, findings):
         _check_heights(trial, findings)
@@ -770,7 +760,6 @@ def check_model(
             f"key gravity: {body.gravity:g} m/s²; on Earth it is {GRAVITY_RANGE[0]:g}–"
             f"{GRAVITY_RANGE[1]:g} m/s² (leave the key out for 9.81)"
         )
-    lengths = {name: float(np.median(values)) for name, values in _lengths(trial).items()}
     for segment in body.segments:
         kind = segment.name.removesuffix("_l").removesuffix("_r")
         if kind not in MASS_FRACTIONS:
@@ -783,16 +772,23 @@ def check_model(
                 f"{origin} ({mass:.4g} kg); a person's {kind} is {share_low:g}–{share_high:g} "
                 f"of it (Winter 2009: {winter:g}): a typo, or masses in another unit?"
             )
-        length = lengths.get(kind)
-        if length and segment.name == kind:
-            gyration = float(np.sqrt(segment.inertia / segment.mass)) / length
-            if not GYRATION_RANGE[0] <= gyration <= GYRATION_RANGE[1]:
-                findings.add(
-                    f"key segments.{segment.name}.inertia: {segment.inertia:.4g} kg m² gives a "
-                    f"radius of gyration of {gyration:.3g} × the segment's length in the trial "
-                    f"({length:.3g} m); a person's is {GYRATION_RANGE[0]:g}–"
-                    f"{GYRATION_RANGE[1]:g} ×: inertia in another unit (g m², kg cm²)?"
-                )
+        frames = trial.segment_lengths.get(kind)
+        if frames is None or segment.name != kind:
+            continue
+        radius = float(np.sqrt(segment.inertia / segment.mass))
+        # The median length lies between the shortest and the longest frame: a radius within
+        # the range over both is within it over the median, which is then not needed.
+        low, high = GYRATION_RANGE
+        if frames.min() > 0 and low <= radius / frames.max() and radius / frames.min() <= high:
+            continue
+        length = float(np.median(frames))
+        if length and not low <= radius / length <= high:
+            findings.add(
+                f"key segments.{segment.name}.inertia: {segment.inertia:.4g} kg m² gives a "
+                f"radius of gyration of {radius / length:.3g} × the segment's length in the "
+                f"trial ({length:.3g} m); a person's is {low:g}–{high:g} ×: inertia in another "
+                "unit (g m², kg cm²)?"
+            )
     return findings.close()
 
 

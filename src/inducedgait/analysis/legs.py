@@ -159,10 +159,7 @@ def resolve_model(model: Any, trial: Trial, *, body_mass: float | None = None) -
     if body_mass is None:
         raise InputError("no body model: give a model file (--model) or a body mass (--body-mass)")
     body_mass = checked_body_mass(body_mass)
-    lengths = {}
-    for name, (proximal, distal) in ONE_LEG_POINTS.items():
-        axis = trial.points[distal] - trial.points[proximal]
-        lengths[name] = float(np.mean(np.hypot(axis[:, 0], axis[:, 1])))
+    lengths = {name: float(np.mean(trial.segment_lengths[name])) for name in ONE_LEG_POINTS}
     return one_leg_model(winter_segments(float(body_mass), lengths), body_mass=float(body_mass))
 
 

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
+
+from ..core.model import ONE_LEG_POINTS
 
 __all__ = ["POINTS", "Trial"]
 
@@ -93,3 +96,24 @@ class Trial:
         4
         """
         return int(self.time.shape[0])
+
+    @cached_property
+    def segment_lengths(self) -> dict[str, np.ndarray]:
+        """Each one-leg segment's length per frame, where the trial has its two points.
+
+        Computed once per trial (the checks and Winter's scaling ask for it, and np.hypot is
+        costly); a Trial's arrays are not changed in place. Units: m.
+
+        Examples
+        --------
+        >>> points = {name: np.zeros((2, 2)) for name in POINTS}
+        >>> points["knee"] = np.array([[0.3, 0.4], [0.0, 0.5]])
+        >>> Trial(np.arange(2.0), points).segment_lengths["shank"]
+        array([0.5, 0.5])
+        """
+        lengths = {}
+        for name, (proximal, distal) in ONE_LEG_POINTS.items():
+            if proximal in self.points and distal in self.points:
+                axis = self.points[distal] - self.points[proximal]
+                lengths[name] = np.hypot(axis[:, 0], axis[:, 1])
+        return lengths
