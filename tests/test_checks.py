@@ -396,13 +396,14 @@ def test_the_running_median_is_scipys_median_filter_to_the_bit():
     """The selection network against scipy's filter: every 0/1 window (a comparison network
     that selects the median of all of them selects it of any values, the 0-1 principle), and
     random signals with ties, at the edges and as short as one window."""
+    from numpy.lib.stride_tricks import sliding_window_view
     from scipy.ndimage import median_filter
 
     from inducedgait.analysis.checks import SPIKE_FRAMES, _median_of_7
 
     width = 2 * SPIKE_FRAMES + 1
-    windows = np.array(np.meshgrid(*[[0.0, 1.0]] * width)).reshape(width, -1)
-    assert np.array_equal(_median_of_7(windows)[0], np.median(windows, axis=0))
+    windows = np.array(np.meshgrid(*[[0.0, 1.0]] * width)).reshape(width, -1).T
+    assert np.array_equal(_median_of_7(windows), np.median(windows, axis=1))
     rng = np.random.default_rng(7)
     for n_frames in (width, width + 1, 50, 2001):
         for values in (
@@ -410,42 +411,38 @@ def test_the_running_median_is_scipys_median_filter_to_the_bit():
             rng.normal(size=(n_frames, 3)),
         ):
             padded = np.pad(values, ((SPIKE_FRAMES, SPIKE_FRAMES), (0, 0)), mode="edge")
+            running = _median_of_7(sliding_window_view(padded, width, axis=0))
             expected = median_filter(values, size=(width, 1), mode="nearest")
-            assert np.array_equal(_median_of_7(padded), expected)
+            assert np.array_equal(running, expected)
 
 
-def test_spikes_are_found_across_the_blocks_of_the_running_median(walk):
-    """Spikes at a trial's ends, at a block's edges and in the grf: the frames and sizes of a
-    frame-by-frame running median (scipy's filter), whatever the blocks."""
+def test_spikes_are_the_frames_a_running_median_finds():
+    """The spike frames against scipy's running median frame by frame: spikes at a trial's
+    ends, runs too long to be spikes, and steps of exactly the threshold (the frames that need
+    no median are told by their neighbours: a test to the bit)."""
     from scipy.ndimage import median_filter
 
-    from inducedgait.analysis import checks
+    from inducedgait.analysis.checks import _short_runs, _spikes
 
-    trial = load_trial(walk[0])
-    n_frames = trial.n_frames
-    points = {name: values.copy() for name, values in trial.points.items()}
-    grf = trial.grf.copy()
-    for frame in (1, 5, 6, 7, 8, 9, 12, 63, n_frames - 2):  # 5–9: too long for a spike
-        points["knee"][frame, frame % 2] += 0.2
-    for frame in (2, 9, 10, 64, n_frames - 3):
-        grf[frame, 1] += 1000.0
-    spiked = replace(trial, points=points, grf=grf)
-    signals = [*((v, checks.SPIKE_POSITION) for v in points.values()), (grf, checks.SPIKE_FORCE)]
-    expected = []
-    for values, threshold in signals:
-        running = median_filter(values, size=(7, 1), mode="nearest")
-        expected.append(checks._short_runs((np.abs(values - running) > threshold).any(axis=1)))
-    knee = list(points).index("knee")
-    assert expected[knee].sum() == 4 and expected[-1].sum() == 5  # the frames above but 5–9
-    saved = checks._SPIKE_BLOCK
-    try:
-        for block in (8, 9, 10, 64, saved):
-            checks._SPIKE_BLOCK = block
-            for got, want in zip(checks._spikes(signals), expected, strict=True):
-                assert np.array_equal(got, want)
-            assert len(check_trial(spiked, Options())[1]) == 2
-    finally:
-        checks._SPIKE_BLOCK = saved
+    def expected(values, threshold):
+        running = median_filter(np.nan_to_num(values), size=(7, 1), mode="nearest")
+        return _short_runs((np.abs(np.nan_to_num(values) - running) > threshold).any(axis=1))
+
+    rng = np.random.default_rng(3)
+    signals = []
+    for n_frames in (7, 8, 30, 500):
+        steps = rng.integers(-2, 3, size=(n_frames, 2)).astype(float)  # steps of 0, ±1, ±2
+        signals += [(steps, 1.0), (np.cumsum(steps, axis=0), 2.0), (0.05 * steps, 0.05)]
+        signals.append(((1 + 1e-9) * np.cumsum(steps, axis=0), 1.0))  # just over it
+        walk = np.cumsum(rng.normal(scale=0.02, size=(n_frames, 2)), axis=0)
+        for frame in rng.integers(0, n_frames, size=4):
+            walk[frame : frame + rng.integers(1, 6), rng.integers(2)] += 0.3
+        walk[rng.integers(n_frames), 0] = np.nan
+        signals += [(walk, 0.05), (walk, 0.2)]
+    found = _spikes(signals)
+    assert sum(int(frames.sum()) for frames in found) > 50
+    for frames, (values, threshold) in zip(found, signals, strict=True):
+        assert np.array_equal(frames, expected(values, threshold))
 
 
 # --- the model and the options -----------------------------------------------------------------

@@ -67,6 +67,7 @@ a cycle is 0.499–0.506 of the body weight (0.375–0.625 passes).
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import replace
 
@@ -345,26 +346,16 @@ _MEDIAN_OF_7 = (
 )
 
 
-def _median_of_7(window: np.ndarray) -> np.ndarray:
-    """The running median of seven frames of each column, where the window holds all seven.
+def _median_of_7(windows: np.ndarray) -> np.ndarray:
+    """The median of each window of seven values (the last axis), by a selection network.
 
-    Parameters
-    ----------
-    window : ndarray, shape (n_frames + 6, k)
-        Without NaN (a comparison with NaN selects nothing).
-
-    Returns
-    -------
-    ndarray, shape (n_frames, k)
-        Row i: the median of rows i … i + 6. With the edge rows repeated three times beyond each
-        end, the values of ``scipy.ndimage.median_filter(values, size=(7, 1), mode="nearest")``:
-        a median is one of the window's values, and a selection by comparisons (np.minimum,
-        np.maximum over the seven shifted copies, :data:`_MEDIAN_OF_7`) selects the same one,
-        in a fifth of the filter's time.
+    A median is one of the window's values, and the comparisons (np.minimum, np.maximum,
+    :data:`_MEDIAN_OF_7`) select the same one as a sort would: over the running windows of a
+    signal with its edge values repeated, exactly ``scipy.ndimage.median_filter(values,
+    size=(7, 1), mode="nearest")``. Without NaN (a comparison with NaN selects nothing).
     """
-    n_frames = window.shape[0] - 6
     # Own buffers, so that every step writes in place.
-    shifted = [window[i : i + n_frames].copy() for i in range(7)]
+    shifted = [windows[..., i].copy() for i in range(7)]
     spare = np.empty_like(shifted[0])
     for i, j, keep in _MEDIAN_OF_7:
         if keep == "min":
@@ -378,35 +369,38 @@ def _median_of_7(window: np.ndarray) -> np.ndarray:
     return shifted[3]
 
 
-#: Frames per block of the running median: its buffers stay small, in the cache (and in the
-#: allocator's free memory: fresh pages cost more than the comparisons).
-_SPIKE_BLOCK = 2048
-
-
 def _spikes(signals: list[tuple[np.ndarray, float]]) -> list[np.ndarray]:
-    """Frames of isolated spikes (runs of at most SPIKE_FRAMES) of each (n_frames, 2) signal.
+    """Frames of isolated spikes (runs of at most SPIKE_FRAMES) of each (n_frames, k) signal."""
+    return [_spike_frames(values, threshold) for values, threshold in signals]
 
-    A frame is off where a coordinate leaves its running median of 2 SPIKE_FRAMES + 1 frames
-    (the edge frames repeated) by more than the signal's threshold; the signals go through one
-    running median together.
-    """
-    n_frames = signals[0][0].shape[0]
-    if n_frames < 2 * SPIKE_FRAMES + 1:
-        return [np.zeros(n_frames, dtype=bool) for _ in signals]
-    reach = SPIKE_FRAMES  # the median of 7 frames (_median_of_7) reaches three each side
-    limits = np.repeat([threshold for _, threshold in signals], 2)
-    off = np.empty((len(signals), n_frames), dtype=bool)
-    for first in range(0, n_frames, _SPIKE_BLOCK):
-        last = min(first + _SPIKE_BLOCK, n_frames)
-        low, high = max(first - reach, 0), min(last + reach, n_frames)
-        window = np.concatenate([values[low:high] for values, _ in signals], axis=1)
-        if (low, high) != (first - reach, last + reach):
-            edges = ((low - first + reach, last + reach - high), (0, 0))
-            window = np.pad(window, edges, mode="edge")
-        np.nan_to_num(window, copy=False)
-        away = np.abs(window[reach:-reach] - _median_of_7(window)) > limits
-        off[:, first:last] = (away[:, 0::2] | away[:, 1::2]).T
-    return [_short_runs(frames) if frames.any() else frames for frames in off]
+
+def _spike_frames(values: np.ndarray, threshold: float) -> np.ndarray:
+    """Frames where a coordinate leaves its running median of 2 SPIKE_FRAMES + 1 = 7 frames
+    (the edge frames repeated) by more than the threshold, in runs of at most SPIKE_FRAMES."""
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    n_frames = values.shape[0]
+    reach = SPIKE_FRAMES
+    if n_frames < 2 * reach + 1:
+        return np.zeros(n_frames, dtype=bool)
+    padded = np.concatenate([*[values[:1]] * reach, values, *[values[-1:]] * reach])
+    if not np.isfinite(padded).all():  # a trial's points and forces are finite, as a rule
+        np.nan_to_num(padded, copy=False)
+    here = padded[reach:-reach]
+    # A frame is that far off its median only where at least four of the six others in its
+    # window are that far on one side (the median is the fourth value from either end, and
+    # the rounded differences are ordered as the values): at least one of any three of them,
+    # here the frame before, the one after and the second after. Only there the median.
+    near = np.zeros(values.shape, dtype=bool)
+    for shift in (-1, 1, 2):
+        near |= np.abs(padded[reach + shift : n_frames + reach + shift] - here) > threshold
+    # Column by column: a reduction along the short axis is ten times slower.
+    frames = np.flatnonzero(functools.reduce(np.logical_or, near.T))
+    windows = sliding_window_view(padded, 2 * reach + 1, axis=0)[frames]
+    away = np.abs(here[frames] - _median_of_7(windows)) > threshold
+    off = np.zeros(n_frames, dtype=bool)
+    off[frames] = functools.reduce(np.logical_or, away.T)
+    return _short_runs(off) if off.any() else off
 
 
 def _short_runs(off: np.ndarray) -> np.ndarray:
@@ -489,7 +483,9 @@ def _check_jumps(trial: Trial, clean: dict[str, np.ndarray]) -> None:
         move = np.diff(values, axis=0)
         # |dx| + |dy| is at least the distance: a move below half the limit is not fast, whatever
         # the rounding, and needs no hypot (the costly part).
-        candidates = np.flatnonzero(np.abs(move).sum(axis=1) >= 0.5 * MAX_SPEED * step)
+        candidates = np.flatnonzero(
+            np.abs(move[:, 0]) + np.abs(move[:, 1]) >= 0.5 * MAX_SPEED * step
+        )
         fast = np.zeros(step.size, dtype=bool)
         fast[candidates] = np.hypot(*move[candidates].T) / step[candidates] > MAX_SPEED
         if fast.any() and _median_within(np.abs(values[:, 1]), *HEIGHT_RANGE):
@@ -614,7 +610,7 @@ def _check_forces(trial: Trial, findings: _Findings) -> None:
         )
     if trial.cop is None:
         return
-    loaded = (vertical > COP_LOAD) & np.isfinite(trial.cop).all(axis=1)
+    loaded = (vertical > COP_LOAD) & np.isfinite(trial.cop[:, 0]) & np.isfinite(trial.cop[:, 1])
     if trial.contact is not None:
         loaded &= trial.contact
     if not loaded.any():
@@ -927,9 +923,13 @@ def check_body_weight(trial: Trial, active: np.ndarray, body: Model, options: Op
                     f"{mass:.4g} kg: {half:.4g} N); a foot carries {low:g}–{high:g} × that: "
                     "forces doubled or in another unit, or the wrong body mass?"
                 )
-    for start, end in itertools.pairwise(strikes):
-        cycle = (trial.time >= start) & (trial.time < end)
-        mean = float(vertical[cycle].mean())
+    # A cycle's frames (start <= time < end) are a run of the increasing times: a slice holds
+    # the same values in the same order as a mask would, and finds them without a pass.
+    bounds = np.searchsorted(trial.time, strikes)
+    for (start, end), first, stop in zip(
+        itertools.pairwise(strikes), bounds[:-1], bounds[1:], strict=True
+    ):
+        mean = float(vertical[first:stop].mean())
         if abs(mean / half - 1.0) > BODY_WEIGHT_TOLERANCE:
             findings.add(
                 f"column grf_y: over the gait cycle {start:.3g}–{end:.3g} s this foot's vertical "
