@@ -215,7 +215,7 @@ def trial_from_frame(
     _check_metres(values, source)
     return Trial(
         time=values["time"],
-        points={point: _pair(values, point) for point in POINTS},
+        points={point: gaps.markers[point][gaps.keep] for point in POINTS},
         grf=_pair(values, "grf") if "grf" in present else None,
         cop=_pair(values, "cop") if "cop" in present else None,
         contact=values["contact"].astype(bool) if "contact" in present else None,
@@ -375,6 +375,10 @@ def _check_time(time: np.ndarray, source: str) -> None:
         raise InputError(
             f"time must increase strictly: {problem}", file=source, column="time", frame=i_frame
         )
+    # Every step lies within the tolerance of the median (itself between the shortest and the
+    # longest step) where the longest lies within it of the shortest: no median needed then.
+    if step.max() - step.min() <= _RATE_TOLERANCE * step.min():
+        return
     median = float(np.median(step))
     uneven = np.abs(step - median) > _RATE_TOLERANCE * median
     if uneven.any():
@@ -392,15 +396,20 @@ def _check_time(time: np.ndarray, source: str) -> None:
 def _check_metres(values: dict[str, np.ndarray], source: str) -> None:
     """Raise if the coordinates look like millimetres or centimetres rather than metres."""
     expected = "the trial table must be in metres (millimetres or centimetres?)"
-    hip_height = float(np.median(values["hip_y"]))
-    if hip_height > _MAX_HIP_HEIGHT:
-        raise InputError(
-            f"median hip height is {hip_height:.6g}, expected about 1 m; {expected}",
-            file=source,
-            column="hip_y",
-        )
-    shank = np.hypot(values["knee_x"] - values["ankle_x"], values["knee_y"] - values["ankle_y"])
-    shank_length = float(np.median(shank))
+    # A median is at most the largest value: computed only where that is implausible.
+    if values["hip_y"].max() > _MAX_HIP_HEIGHT:
+        hip_height = float(np.median(values["hip_y"]))
+        if hip_height > _MAX_HIP_HEIGHT:
+            raise InputError(
+                f"median hip height is {hip_height:.6g}, expected about 1 m; {expected}",
+                file=source,
+                column="hip_y",
+            )
+    along, up = values["knee_x"] - values["ankle_x"], values["knee_y"] - values["ankle_y"]
+    # |x| + |y| is at least the length: below the limit everywhere, no hypot (costly) needed.
+    if (np.abs(along) + np.abs(up)).max() < _MAX_SHANK_LENGTH:
+        return
+    shank_length = float(np.median(np.hypot(along, up)))
     if shank_length > _MAX_SHANK_LENGTH:
         raise InputError(
             f"median shank length (knee to ankle) is {shank_length:.6g}, expected about "
