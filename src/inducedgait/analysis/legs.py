@@ -235,7 +235,7 @@ def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[s
             frame=frame,
         )
     if trial.cop is not None:
-        missing = active & ~np.isfinite(trial.cop).all(axis=1)
+        missing = active & ~(np.isfinite(trial.cop[:, 0]) & np.isfinite(trial.cop[:, 1]))
         if missing.any():
             frame = int(np.argmax(missing))
             raise InputError(
@@ -625,10 +625,13 @@ def foot_on_ground(
     time = np.asarray(time, dtype=np.float64)
     grounded = np.zeros(time.shape, dtype=bool)
     if time.size >= 2:
-        for point in (np.asarray(mtp, dtype=np.float64), np.asarray(ankle, dtype=np.float64)):
-            low = point[:, 1] <= point[:, 1].min() + height
-            slow = np.hypot(*np.gradient(point, time, axis=0).T) < speed
-            grounded |= low & slow
+        # Both points in one np.gradient (the same weights for every column).
+        both = np.concatenate([np.asarray(mtp, np.float64), np.asarray(ankle, np.float64)], axis=1)
+        velocity = np.gradient(both, time, axis=0)
+        for x, y in ((0, 1), (2, 3)):
+            # The speed (np.hypot, the costly part) only where the point is low.
+            low = np.flatnonzero(both[:, y] <= both[:, y].min() + height)
+            grounded[low] |= np.hypot(velocity[low, x], velocity[low, y]) < speed
     if events:
         marks = sorted(
             [(float(t), True) for t in events.get("foot_strike", ())]
