@@ -391,14 +391,16 @@ def _spike_frames(values: np.ndarray, threshold: float) -> np.ndarray:
     # window are that far on one side (the median is the fourth value from either end, and
     # the rounded differences are ordered as the values): at least one of any three of them,
     # here the frame before, the one after and the second after. Only there the median.
-    near = np.zeros(values.shape, dtype=bool)
-    for shift in (-1, 1, 2):
-        near |= np.abs(padded[reach + shift : n_frames + reach + shift] - here) > threshold
+    step = np.abs(np.diff(padded, axis=0)) > threshold  # step[k]: frames k and k + 1
+    near = step[reach - 1 : n_frames + reach - 1] | step[reach : n_frames + reach]
+    near |= np.abs(padded[reach + 2 : n_frames + reach + 2] - here) > threshold
     # Column by column: a reduction along the short axis is ten times slower.
     frames = np.flatnonzero(functools.reduce(np.logical_or, near.T))
+    off = np.zeros(n_frames, dtype=bool)
+    if frames.size == 0:
+        return off
     windows = sliding_window_view(padded, 2 * reach + 1, axis=0)[frames]
     away = np.abs(here[frames] - _median_of_7(windows)) > threshold
-    off = np.zeros(n_frames, dtype=bool)
     off[frames] = functools.reduce(np.logical_or, away.T)
     return _short_runs(off) if off.any() else off
 
