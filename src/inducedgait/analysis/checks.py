@@ -617,21 +617,22 @@ def _check_forces(trial: Trial, findings: _Findings) -> None:
         loaded &= trial.contact
     if not loaded.any():
         return
-    ankle, mtp = trial.points["ankle"][loaded, 0], trial.points["mtp"][loaded, 0]
-    cop = trial.cop[loaded]
-    spread = float(np.ptp(cop[:, 1]))
+    # Column by column: a mask over (n, 2) rows costs five times more than over a column.
+    loaded_x = [trial.points[name][:, 0][loaded] for name in ("ankle", "mtp")]
+    along, height = trial.cop[:, 0][loaded], trial.cop[:, 1][loaded]
+    spread = float(np.ptp(height))
     if spread > COP_HEIGHT_SPREAD:
         findings.add(
             f"column cop_y: the centre of pressure's height varies by {spread:.3g} m over the "
             f"loaded frames; it lies on the plate's surface, at one height (within "
             f"{COP_HEIGHT_SPREAD:g} m): cop_x and cop_y swapped, or the CoP of another frame?"
         )
-    beyond = np.maximum(np.minimum(ankle, mtp) - cop[:, 0], cop[:, 0] - np.maximum(ankle, mtp))
-    away = np.maximum(beyond, np.abs(cop[:, 1]))
+    beyond = np.maximum(np.minimum(*loaded_x) - along, along - np.maximum(*loaded_x))
+    away = np.maximum(beyond, np.abs(height))
     outside = away > COP_REACH
     if outside.mean() > COP_OUTSIDE_FRACTION:
         frames = np.flatnonzero(loaded)[outside]
-        hint = _unit_hint(float(np.median(np.abs(cop[:, 0]))), (0.0, 3.0), "m")
+        hint = _unit_hint(float(np.median(np.abs(along))), (0.0, 3.0), "m")
         findings.add(
             f"columns cop_x, cop_y: the centre of pressure lies more than {COP_REACH:g} m from "
             f"the foot (ankle to mtp) in {int(outside.sum())} of the {int(loaded.sum())} loaded "

@@ -175,10 +175,16 @@ def _interval(trial: Trial, start: float | None, end: float | None) -> Trial:
         return trial
     first = -np.inf if start is None else start
     last = np.inf if end is None else end
-    keep = (trial.time >= first) & (trial.time <= last)
-    if keep.sum() < 4:
+    # The frames first <= time <= last of the increasing times are one run: a slice (a mask
+    # over (n, 2) rows costs 0.2 ms per array at 10,000 frames).
+    keep = slice(
+        int(np.searchsorted(trial.time, first, side="left")),
+        int(np.searchsorted(trial.time, last, side="right")),
+    )
+    n_kept = max(keep.stop - keep.start, 0)
+    if n_kept < 4:
         raise InputError(
-            f"the interval {first:g} … {last:g} s holds {int(keep.sum())} frames; the trial runs "
+            f"the interval {first:g} … {last:g} s holds {n_kept} frames; the trial runs "
             f"{trial.time[0]:g} … {trial.time[-1]:g} s and an analysis needs at least 4",
             file=trial.source,
         )

@@ -246,9 +246,10 @@ def fill_gaps(
     for label, positions in markers.items():
         values = np.array(positions, dtype=np.float64)
         missing = missing_samples(values, zeros=zeros)
-        values[missing] = np.nan
         filled[label] = values
-        runs = find_runs(missing)
+        runs = find_runs(missing) if missing.any() else []  # most markers miss nothing
+        if runs:
+            values[missing] = np.nan
         short = [(a, b) for a, b in runs if a > 0 and b < n_frames - 1 and b - a + 1 <= max_gap]
         if short:
             valid = ~missing
