@@ -416,6 +416,26 @@ def test_the_running_median_is_scipys_median_filter_to_the_bit():
             assert np.array_equal(running, expected)
 
 
+def test_a_median_is_compared_as_numpy_computes_it():
+    """The checks' shortcuts (no median where every value decides) against np.median itself:
+    ranges inside, across and outside the values, bounds on a value and on the middle two,
+    ties, signed zeros and NaN."""
+    from inducedgait.analysis.checks import _median_below, _median_within
+
+    rng = np.random.default_rng(11)
+    samples = [np.array([-0.0, 0.0, -0.0, 0.0]), np.array([1.0, 2.0, np.nan, 3.0])]
+    samples += [rng.integers(-3, 4, size=n).astype(float) for n in (1, 2, 5, 6, 40)]
+    samples += [rng.normal(size=n) for n in (1, 4, 101)]
+    for values in samples:
+        ordered = np.sort(values)
+        bounds = [-np.inf, np.inf, 0.0, -0.0, *ordered, *(ordered[:-1] + np.diff(ordered) / 2)]
+        median = float(np.median(values))
+        for low in bounds:
+            assert _median_below(values, low) == (median < low)
+            for high in bounds:
+                assert _median_within(values, low, high) == (low <= median <= high)
+
+
 def test_spikes_are_the_frames_a_running_median_finds():
     """The spike frames against scipy's running median frame by frame: spikes at a trial's
     ends, runs too long to be spikes, and steps of exactly the threshold (the frames that need

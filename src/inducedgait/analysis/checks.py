@@ -481,13 +481,14 @@ def _check_jumps(trial: Trial, clean: dict[str, np.ndarray]) -> None:
     left to the units check, whose message names the unit.
     """
     step = np.diff(trial.time)
+    # |dx| + |dy| is at least the distance: a move below half the limit is not fast, whatever
+    # the rounding, and needs no hypot (the costly part).
+    reach = 0.5 * MAX_SPEED * step
     for point, values in clean.items():
         move = np.diff(values, axis=0)
-        # |dx| + |dy| is at least the distance: a move below half the limit is not fast, whatever
-        # the rounding, and needs no hypot (the costly part).
-        candidates = np.flatnonzero(
-            np.abs(move[:, 0]) + np.abs(move[:, 1]) >= 0.5 * MAX_SPEED * step
-        )
+        candidates = np.flatnonzero(np.abs(move[:, 0]) + np.abs(move[:, 1]) >= reach)
+        if candidates.size == 0:
+            continue
         fast = np.zeros(step.size, dtype=bool)
         fast[candidates] = np.hypot(*move[candidates].T) / step[candidates] > MAX_SPEED
         if fast.any() and _median_within(np.abs(values[:, 1]), *HEIGHT_RANGE):
