@@ -564,6 +564,45 @@ def test_an_implausible_model_is_refused_naming_key_value_and_range(walk, tmp_pa
     assert warnings_of(analyze(walk[0], path, allow_implausible=True))
 
 
+@pytest.mark.parametrize(("factor", "refused"), [(0.899, False), (0.901, True), (0.151, False)])
+def test_a_radius_of_gyration_is_judged_against_the_median_length(walk, factor, refused):
+    """Just inside and just outside the range: the shortcut over the shortest and the longest
+    frame decides nothing the median would not."""
+    from inducedgait.analysis.checks import check_model
+
+    trial = load_trial(walk[0])
+    hat = next(s for s in walking_model().segments if s.name == "hat")
+    median = float(np.median(trial.segment_lengths["hat"]))
+    inertia = hat.mass * (factor * median) ** 2
+    body = replace(
+        walking_model(),
+        segments=tuple(
+            replace(s, inertia=inertia) if s.name == "hat" else s for s in walking_model().segments
+        ),
+    )
+    notes = check_model(body, trial, Options(body_mass=WALKING_BODY_MASS, allow_implausible=True))
+    assert bool(notes) == refused
+    if refused:
+        assert f"radius of gyration of {factor:.3g} × the segment's length" in notes[0]
+
+
+def test_a_segment_shorter_than_a_tenth_of_its_median_is_refused(walk):
+    """Above the 1 cm floor but below a tenth of the median length (0.44 m): refused at 3 cm,
+    not at 5 cm (the shortcut uses the longest frame in place of the median)."""
+    from inducedgait.analysis.checks import _check_geometry
+
+    trial = load_trial(walk[0])
+    for short, refused in ((0.03, True), (0.05, False)):
+        lengths = dict(trial.segment_lengths)
+        lengths["thigh"] = lengths["thigh"].copy()
+        lengths["thigh"][[30, 31]] = short
+        if refused:
+            with pytest.raises(InputError, match=r"thigh \(hip → knee\) is 0.03 m long in frames"):
+                _check_geometry(trial, lengths)
+        else:
+            _check_geometry(trial, lengths)
+
+
 def test_a_centre_of_mass_outside_its_segment_is_refused(walk, tmp_path):
     with pytest.raises(ModelError, match=r"key segments.hat.com: must be a fraction within 0 … 1"):
         analyze(walk[0], model_file(tmp_path, hat_com=1.5))
