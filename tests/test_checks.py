@@ -664,3 +664,12 @@ def test_a_repair_leaves_the_trial_it_was_given_as_it_was(walk):
     repaired, _ = check_trial(spiked, Options(repair_spikes=True))
     assert knee[40, 1] == trial.points["knee"][40, 1] + 0.5
     assert repaired.points["knee"] is not knee
+
+
+@pytest.mark.parametrize(("rate", "refused"), [(19.9, True), (20.1, False), (10_010.0, True)])
+def test_a_rate_is_judged_at_the_edges_of_its_range(walk, rate, refused):
+    """The sampling rate from the median step, just inside and outside 20 Hz – 10 kHz."""
+    trial = load_trial(walk[0])
+    slowed = replace(trial, time=trial.time[0] + np.arange(trial.n_frames) / rate)
+    notes = check_trial(slowed, Options(allow_implausible=True, cutoff=None))[1]
+    assert any("a gait trial is sampled at 20 Hz – 10 kHz" in note for note in notes) == refused

@@ -116,3 +116,20 @@ def test_the_note_counts_the_frames_and_says_why():
         "3.45–3.45 s)"
     )
     assert describe_states(time, np.array(["swing"] * 6), "left") == ""
+
+
+@pytest.mark.parametrize(("cutoff", "refused"), [(39.9, False), (40.1, True), (1e9, True)])
+def test_a_cutoff_must_lie_below_four_tenths_of_the_rate(cutoff, refused):
+    """At 100 Hz the limit is 40 Hz, whatever the rounding of the frame times."""
+    from inducedgait.analysis.legs import load_trial, prepare_leg
+    from inducedgait.core.options import Options
+    from inducedgait.errors import InputError
+    from inducedgait.synthetic.walking import WALKING_BODY_MASS, walking_trials
+
+    trial = load_trial(walking_trials()[0])
+    options = Options(body_mass=WALKING_BODY_MASS, cutoff=cutoff, allow_implausible=True)
+    if refused:
+        with pytest.raises(InputError, match=r"below 0.4 × the sampling rate \(40 Hz\)"):
+            prepare_leg(trial, options)
+    else:
+        assert prepare_leg(trial, options).cutoff == cutoff
