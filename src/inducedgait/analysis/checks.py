@@ -143,7 +143,8 @@ COP_HEIGHT_SPREAD = 0.03
 FORCE_PRESENT = 0.05
 #: One foot carries half the body weight over a gait cycle, within this fraction.
 BODY_WEIGHT_TOLERANCE = 0.25
-#: Isolated spikes: at most this many frames, leaving the running median by more than …
+#: Isolated spikes: at most this many frames, leaving the running median (of 2 × 3 + 1 = 7
+#: frames: a fixed network, _median_of_7) by more than …
 SPIKE_FRAMES = 3
 #: … this for a point (m) and this for a force (N).
 SPIKE_POSITION = 0.05
@@ -236,8 +237,9 @@ def _unit_hint(typical: float, plausible: tuple[float, float], unit: str) -> str
 def _median_within(values: np.ndarray, low: float, high: float) -> bool:
     """Whether ``low <= np.median(values) <= high``.
 
-    The median of values that all lie within the range lies within it (the mean of two of them,
-    rounded), so the partition is needed only where some value lies outside (or is NaN).
+    The median of values that all lie within the range lies within it (one of them, or the
+    mean of two, rounded), so the partition is needed only where some value lies outside (or
+    is NaN).
     """
     if low <= values.min() and values.max() <= high:
         return True
@@ -390,7 +392,8 @@ def _spike_frames(values: np.ndarray, threshold: float) -> np.ndarray:
     # A frame is that far off its median only where at least four of the six others in its
     # window are that far on one side (the median is the fourth value from either end, and
     # the rounded differences are ordered as the values): at least one of any three of them,
-    # here the frame before, the one after and the second after. Only there the median.
+    # here the frame before, the one after and the second after. Only there is the median
+    # computed.
     step = np.abs(np.diff(padded, axis=0)) > threshold  # step[k]: frames k and k + 1
     near = step[reach - 1 : n_frames + reach - 1] | step[reach : n_frames + reach]
     near |= np.abs(padded[reach + 2 : n_frames + reach + 2] - here) > threshold
