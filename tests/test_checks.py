@@ -392,6 +392,79 @@ def test_a_spike_of_three_frames_is_one_and_a_longer_excursion_is_none(walk):
     assert "in frames 40–42, left as they are" in note
 
 
+def test_the_running_median_is_scipys_median_filter_to_the_bit():
+    """The selection network against scipy's filter: every 0/1 window (a comparison network
+    that selects the median of all of them selects it of any values, the 0-1 principle), and
+    random signals with ties, at the edges and as short as one window."""
+    from numpy.lib.stride_tricks import sliding_window_view
+    from scipy.ndimage import median_filter
+
+    from inducedgait.analysis.checks import SPIKE_FRAMES, _median_of_7
+
+    width = 2 * SPIKE_FRAMES + 1
+    windows = np.array(np.meshgrid(*[[0.0, 1.0]] * width)).reshape(width, -1).T
+    assert np.array_equal(_median_of_7(windows), np.median(windows, axis=1))
+    rng = np.random.default_rng(7)
+    for n_frames in (width, width + 1, 50, 2001):
+        for values in (
+            rng.integers(0, 4, size=(n_frames, 12)).astype(float),  # many ties
+            rng.normal(size=(n_frames, 3)),
+        ):
+            padded = np.pad(values, ((SPIKE_FRAMES, SPIKE_FRAMES), (0, 0)), mode="edge")
+            running = _median_of_7(sliding_window_view(padded, width, axis=0))
+            expected = median_filter(values, size=(width, 1), mode="nearest")
+            assert np.array_equal(running, expected)
+
+
+def test_a_median_is_compared_as_numpy_computes_it():
+    """The checks' shortcuts (no median where every value decides) against np.median itself:
+    ranges inside, across and outside the values, bounds on a value and on the middle two,
+    ties, signed zeros and NaN."""
+    from inducedgait.analysis.checks import _median_below, _median_within
+
+    rng = np.random.default_rng(11)
+    samples = [np.array([-0.0, 0.0, -0.0, 0.0]), np.array([1.0, 2.0, np.nan, 3.0])]
+    samples += [rng.integers(-3, 4, size=n).astype(float) for n in (1, 2, 5, 6, 40)]
+    samples += [rng.normal(size=n) for n in (1, 4, 101)]
+    for values in samples:
+        ordered = np.sort(values)
+        bounds = [-np.inf, np.inf, 0.0, -0.0, *ordered, *(ordered[:-1] + np.diff(ordered) / 2)]
+        median = float(np.median(values))
+        for low in bounds:
+            assert _median_below(values, low) == (median < low)
+            for high in bounds:
+                assert _median_within(values, low, high) == (low <= median <= high)
+
+
+def test_spikes_are_the_frames_a_running_median_finds():
+    """The spike frames against scipy's running median frame by frame: spikes at a trial's
+    ends, runs too long to be spikes, and steps of exactly the threshold (the frames that need
+    no median are told by their neighbours: a test to the bit)."""
+    from scipy.ndimage import median_filter
+
+    from inducedgait.analysis.checks import _short_runs, _spikes
+
+    def expected(values, threshold):
+        running = median_filter(np.nan_to_num(values), size=(7, 1), mode="nearest")
+        return _short_runs((np.abs(np.nan_to_num(values) - running) > threshold).any(axis=1))
+
+    rng = np.random.default_rng(3)
+    signals = []
+    for n_frames in (7, 8, 30, 500):
+        steps = rng.integers(-2, 3, size=(n_frames, 2)).astype(float)  # steps of 0, ±1, ±2
+        signals += [(steps, 1.0), (np.cumsum(steps, axis=0), 2.0), (0.05 * steps, 0.05)]
+        signals.append(((1 + 1e-9) * np.cumsum(steps, axis=0), 1.0))  # just over it
+        walk = np.cumsum(rng.normal(scale=0.02, size=(n_frames, 2)), axis=0)
+        for frame in rng.integers(0, n_frames, size=4):
+            walk[frame : frame + rng.integers(1, 6), rng.integers(2)] += 0.3
+        walk[rng.integers(n_frames), 0] = np.nan
+        signals += [(walk, 0.05), (walk, 0.2)]
+    found = _spikes(signals)
+    assert sum(int(frames.sum()) for frames in found) > 50
+    for frames, (values, threshold) in zip(found, signals, strict=True):
+        assert np.array_equal(frames, expected(values, threshold))
+
+
 # --- the model and the options -----------------------------------------------------------------
 
 
@@ -491,6 +564,45 @@ def test_an_implausible_model_is_refused_naming_key_value_and_range(walk, tmp_pa
     assert warnings_of(analyze(walk[0], path, allow_implausible=True))
 
 
+@pytest.mark.parametrize(("factor", "refused"), [(0.899, False), (0.901, True), (0.151, False)])
+def test_a_radius_of_gyration_is_judged_against_the_median_length(walk, factor, refused):
+    """Just inside and just outside the range: the shortcut over the shortest and the longest
+    frame decides nothing the median would not."""
+    from inducedgait.analysis.checks import check_model
+
+    trial = load_trial(walk[0])
+    hat = next(s for s in walking_model().segments if s.name == "hat")
+    median = float(np.median(trial.segment_lengths["hat"]))
+    inertia = hat.mass * (factor * median) ** 2
+    body = replace(
+        walking_model(),
+        segments=tuple(
+            replace(s, inertia=inertia) if s.name == "hat" else s for s in walking_model().segments
+        ),
+    )
+    notes = check_model(body, trial, Options(body_mass=WALKING_BODY_MASS, allow_implausible=True))
+    assert bool(notes) == refused
+    if refused:
+        assert f"radius of gyration of {factor:.3g} × the segment's length" in notes[0]
+
+
+def test_a_segment_shorter_than_a_tenth_of_its_median_is_refused(walk):
+    """Above the 1 cm floor but below a tenth of the median length (0.44 m): refused at 3 cm,
+    not at 5 cm (the shortcut uses the longest frame in place of the median)."""
+    from inducedgait.analysis.checks import _check_geometry
+
+    trial = load_trial(walk[0])
+    for short, refused in ((0.03, True), (0.05, False)):
+        lengths = dict(trial.segment_lengths)
+        lengths["thigh"] = lengths["thigh"].copy()
+        lengths["thigh"][[30, 31]] = short
+        if refused:
+            with pytest.raises(InputError, match=r"thigh \(hip → knee\) is 0.03 m long in frames"):
+                _check_geometry(trial, lengths)
+        else:
+            _check_geometry(trial, lengths)
+
+
 def test_a_centre_of_mass_outside_its_segment_is_refused(walk, tmp_path):
     with pytest.raises(ModelError, match=r"key segments.hat.com: must be a fraction within 0 … 1"):
         analyze(walk[0], model_file(tmp_path, hat_com=1.5))
@@ -552,3 +664,12 @@ def test_a_repair_leaves_the_trial_it_was_given_as_it_was(walk):
     repaired, _ = check_trial(spiked, Options(repair_spikes=True))
     assert knee[40, 1] == trial.points["knee"][40, 1] + 0.5
     assert repaired.points["knee"] is not knee
+
+
+@pytest.mark.parametrize(("rate", "refused"), [(19.9, True), (20.1, False), (10_010.0, True)])
+def test_a_rate_is_judged_at_the_edges_of_its_range(walk, rate, refused):
+    """The sampling rate from the median step, just inside and outside 20 Hz – 10 kHz."""
+    trial = load_trial(walk[0])
+    slowed = replace(trial, time=trial.time[0] + np.arange(trial.n_frames) / rate)
+    notes = check_trial(slowed, Options(allow_implausible=True, cutoff=None))[1]
+    assert any("a gait trial is sampled at 20 Hz – 10 kHz" in note for note in notes) == refused

@@ -67,6 +67,7 @@ a cycle is 0.499–0.506 of the body weight (0.375–0.625 passes).
 
 from __future__ import annotations
 
+import functools
 import itertools
 from dataclasses import replace
 
@@ -142,7 +143,8 @@ COP_HEIGHT_SPREAD = 0.03
 FORCE_PRESENT = 0.05
 #: One foot carries half the body weight over a gait cycle, within this fraction.
 BODY_WEIGHT_TOLERANCE = 0.25
-#: Isolated spikes: at most this many frames, leaving the running median by more than …
+#: Isolated spikes: at most this many frames, leaving the running median (of 2 × 3 + 1 = 7
+#: frames: a fixed network, _median_of_7) by more than …
 SPIKE_FRAMES = 3
 #: … this for a point (m) and this for a force (N).
 SPIKE_POSITION = 0.05
@@ -232,6 +234,25 @@ def _unit_hint(typical: float, plausible: tuple[float, float], unit: str) -> str
     return f"; in {' or '.join(units)}? (the trial table is in {unit})" if units else ""
 
 
+def _median_within(values: np.ndarray, low: float, high: float) -> bool:
+    """Whether ``low <= np.median(values) <= high``.
+
+    The median of values that all lie within the range lies within it (one of them, or the
+    mean of two, rounded), so the partition is needed only where some value lies outside (or
+    is NaN).
+    """
+    if low <= values.min() and values.max() <= high:
+        return True
+    return low <= float(np.median(values)) <= high
+
+
+def _median_below(values: np.ndarray, bound: float) -> bool:
+    """Whether ``np.median(values) < bound``; the partition only where some value is below."""
+    if values.min() >= bound:
+        return False
+    return float(np.median(values)) < bound
+
+
 def _columns(trial: Trial) -> dict[str, tuple[np.ndarray, float, str]]:
     """Every checked column: values, bound and unit."""
     columns = {}
@@ -283,7 +304,15 @@ def _check_rate(trial: Trial, findings: _Findings, cutoff: float | None) -> bool
             f"cutoff {cutoff:g} Hz: below {MIN_CUTOFF:g} Hz the filter removes the gait itself "
             "(a stride lasts about a second; 6 Hz is usual)"
         )
-    step = float(np.median(np.diff(trial.time)))
+    steps = np.diff(trial.time)
+    # rate = 1 / median step lies within the rates of the shortest and the longest step.
+    if (
+        steps.min() > 0
+        and RATE_RANGE[0] <= 1.0 / steps.max()
+        and 1.0 / steps.min() <= RATE_RANGE[1]
+    ):
+        return True
+    step = float(np.median(steps))
     rate = 1.0 / step
     if RATE_RANGE[0] <= rate <= RATE_RANGE[1]:
         return True
@@ -299,20 +328,90 @@ def _check_rate(trial: Trial, findings: _Findings, cutoff: float | None) -> bool
     return False
 
 
-def _spikes(values: np.ndarray, threshold: float) -> np.ndarray:
-    """Frames of isolated spikes (runs of at most SPIKE_FRAMES) in a (n_frames, k) signal."""
-    from scipy.ndimage import median_filter
+#: A median of seven values as a selection network (N. Devillard 1998, ``opt_med7``): each
+#: step ``(i, j, keep)`` compares values i and j and leaves the smaller in i and the larger in j;
+#: ``"min"`` or ``"max"`` keeps only the one a later step uses. The median ends in 3.
+_MEDIAN_OF_7 = (
+    (0, 5, "both"),
+    (0, 3, "both"),
+    (1, 6, "both"),
+    (2, 4, "both"),
+    (0, 1, "max"),
+    (3, 5, "both"),
+    (2, 6, "both"),
+    (2, 3, "max"),
+    (3, 6, "min"),
+    (4, 5, "min"),
+    (1, 4, "both"),
+    (1, 3, "max"),
+    (3, 4, "min"),
+)
+
+
+def _median_of_7(windows: np.ndarray) -> np.ndarray:
+    """The median of each window of seven values (the last axis), by a selection network.
+
+    A median is one of the window's values, and the comparisons (np.minimum, np.maximum,
+    :data:`_MEDIAN_OF_7`) select the same one as a sort would: over the running windows of a
+    signal with its edge values repeated, exactly ``scipy.ndimage.median_filter(values,
+    size=(7, 1), mode="nearest")``. Without NaN (a comparison with NaN selects nothing).
+    """
+    # Own buffers, so that every step writes in place.
+    shifted = [windows[..., i].copy() for i in range(7)]
+    spare = np.empty_like(shifted[0])
+    for i, j, keep in _MEDIAN_OF_7:
+        if keep == "min":
+            np.minimum(shifted[i], shifted[j], out=shifted[i])
+        elif keep == "max":
+            np.maximum(shifted[i], shifted[j], out=shifted[j])
+        else:
+            np.minimum(shifted[i], shifted[j], out=spare)
+            np.maximum(shifted[i], shifted[j], out=shifted[j])
+            shifted[i], spare = spare, shifted[i]
+    return shifted[3]
+
+
+def _spikes(signals: list[tuple[np.ndarray, float]]) -> list[np.ndarray]:
+    """Frames of isolated spikes (runs of at most SPIKE_FRAMES) of each (n_frames, k) signal."""
+    return [_spike_frames(values, threshold) for values, threshold in signals]
+
+
+def _spike_frames(values: np.ndarray, threshold: float) -> np.ndarray:
+    """Frames where a coordinate leaves its running median of 2 SPIKE_FRAMES + 1 = 7 frames
+    (the edge frames repeated) by more than the threshold, in runs of at most SPIKE_FRAMES."""
+    from numpy.lib.stride_tricks import sliding_window_view
 
     n_frames = values.shape[0]
-    width = 2 * SPIKE_FRAMES + 1
-    if n_frames < width:
+    reach = SPIKE_FRAMES
+    if n_frames < 2 * reach + 1:
         return np.zeros(n_frames, dtype=bool)
-    finite = np.nan_to_num(values)
-    running = median_filter(finite, size=(width, 1), mode="nearest")
-    off = (np.abs(finite - running) > threshold).any(axis=1)
-    if not off.any():
+    padded = np.concatenate([*[values[:1]] * reach, values, *[values[-1:]] * reach])
+    if not np.isfinite(padded).all():  # a trial's points and forces are finite, as a rule
+        np.nan_to_num(padded, copy=False)
+    here = padded[reach:-reach]
+    # A frame is that far off its median only where at least four of the six others in its
+    # window are that far on one side (the median is the fourth value from either end, and
+    # the rounded differences are ordered as the values): at least one of any three of them,
+    # here the frame before, the one after and the second after. Only there is the median
+    # computed.
+    step = np.abs(np.diff(padded, axis=0)) > threshold  # step[k]: frames k and k + 1
+    near = step[reach - 1 : n_frames + reach - 1] | step[reach : n_frames + reach]
+    near |= np.abs(padded[reach + 2 : n_frames + reach + 2] - here) > threshold
+    # Column by column: a reduction along the short axis is ten times slower.
+    frames = np.flatnonzero(functools.reduce(np.logical_or, near.T))
+    off = np.zeros(n_frames, dtype=bool)
+    if frames.size == 0:
         return off
+    windows = sliding_window_view(padded, 2 * reach + 1, axis=0)[frames]
+    away = np.abs(here[frames] - _median_of_7(windows)) > threshold
+    off[frames] = functools.reduce(np.logical_or, away.T)
+    return _short_runs(off) if off.any() else off
+
+
+def _short_runs(off: np.ndarray) -> np.ndarray:
+    """The runs of at most SPIKE_FRAMES frames of a mask, inside the trial."""
     # Only short runs are spikes; a long run is a jump or another signal (checked elsewhere).
+    n_frames = off.size
     padded = np.r_[False, off, False]
     edges = np.flatnonzero(np.diff(padded.astype(int)))
     spikes = np.zeros(n_frames, dtype=bool)
@@ -341,8 +440,11 @@ def _handle_spikes(trial: Trial, repair: bool) -> tuple[Trial, dict[str, np.ndar
     notes = []
     clean = {}
     points = dict(trial.points)
-    for point, values in trial.points.items():
-        spikes = _spikes(values, SPIKE_POSITION)
+    signals = [(values, SPIKE_POSITION) for values in trial.points.values()]
+    if trial.grf is not None:
+        signals.append((trial.grf, SPIKE_FORCE))
+    found = _spikes(signals)
+    for (point, values), spikes in zip(trial.points.items(), found, strict=False):
         clean[point] = _bridged(values, spikes) if spikes.any() else values
         if spikes.any():
             size = float(np.max(np.hypot(*(values - clean[point])[spikes].T)))
@@ -351,7 +453,7 @@ def _handle_spikes(trial: Trial, repair: bool) -> tuple[Trial, dict[str, np.ndar
                 points[point] = np.ascontiguousarray(clean[point])
     grf = trial.grf
     if grf is not None:
-        spikes = _spikes(grf, SPIKE_FORCE)
+        spikes = found[-1]
         if spikes.any():
             bridged = _bridged(grf, spikes)
             size = float(np.max(np.abs(grf - bridged)[spikes]))
@@ -382,16 +484,22 @@ def _check_jumps(trial: Trial, clean: dict[str, np.ndarray]) -> None:
     left to the units check, whose message names the unit.
     """
     step = np.diff(trial.time)
+    # |dx| + |dy| is at least the distance: a move below half the limit is not fast, whatever
+    # the rounding, and needs no hypot (the costly part).
+    reach = 0.5 * MAX_SPEED * step
     for point, values in clean.items():
-        if not HEIGHT_RANGE[0] <= float(np.median(np.abs(values[:, 1]))) <= HEIGHT_RANGE[1]:
+        move = np.diff(values, axis=0)
+        candidates = np.flatnonzero(np.abs(move[:, 0]) + np.abs(move[:, 1]) >= reach)
+        if candidates.size == 0:
             continue
-        distance = np.hypot(*np.diff(values, axis=0).T)
-        fast = distance / step > MAX_SPEED
-        if fast.any():
+        fast = np.zeros(step.size, dtype=bool)
+        fast[candidates] = np.hypot(*move[candidates].T) / step[candidates] > MAX_SPEED
+        if fast.any() and _median_within(np.abs(values[:, 1]), *HEIGHT_RANGE):
             i = int(np.argmax(fast))
+            distance = np.hypot(*move[i])
             raise InputError(
-                f"the {point} moves {distance[i]:.3g} m between frames {i} and {i + 1} "
-                f"({distance[i] / step[i]:.3g} m/s; {int(fast.sum())} such jump(s)); no body "
+                f"the {point} moves {distance:.3g} m between frames {i} and {i + 1} "
+                f"({distance / step[i]:.3g} m/s; {int(fast.sum())} such jump(s)); no body "
                 f"part moves faster than {MAX_SPEED:g} m/s: a marker swapped or relabelled, or "
                 "a coordinate frame changed? correct it, or cut those frames (--start, --end)",
                 file=trial.source,
@@ -400,19 +508,13 @@ def _check_jumps(trial: Trial, clean: dict[str, np.ndarray]) -> None:
             )
 
 
-def _lengths(trial: Trial) -> dict[str, np.ndarray]:
-    """Each one-leg segment's length per frame (where the trial has its points). Units: m."""
-    lengths = {}
-    for name, (proximal, distal) in ONE_LEG_POINTS.items():
-        if proximal in trial.points and distal in trial.points:
-            axis = trial.points[distal] - trial.points[proximal]
-            lengths[name] = np.hypot(axis[:, 0], axis[:, 1])
-    return lengths
-
-
 def _check_geometry(trial: Trial, lengths: dict[str, np.ndarray]) -> None:
     """Refuse a segment whose two points coincide (or nearly) in some frame."""
     for name, length in lengths.items():
+        # The median is at most the longest frame: none is short where the shortest frame is
+        # longer than the limit with the longest in place of the median.
+        if length.min() >= max(MIN_LENGTH, MIN_LENGTH_FRACTION * length.max()):
+            continue
         median = float(np.median(length))
         short = length < max(MIN_LENGTH, MIN_LENGTH_FRACTION * median)
         if short.any():
@@ -433,10 +535,11 @@ def _check_direction(trial: Trial, findings: _Findings) -> bool:
     points = trial.points
     # Down the chain, point by point: one point in another unit cannot turn two of three.
     rises = [
-        float(np.median(points[upper][:, 1] - points[lower][:, 1]))
+        points[upper][:, 1] - points[lower][:, 1]
         for upper, lower in (("shoulder", "hip"), ("hip", "knee"), ("knee", "ankle"))
     ]
-    if sum(rise < 0 for rise in rises) >= 2:
+    if sum(_median_below(rise, 0.0) for rise in rises) >= 2:
+        rises = [float(np.median(rise)) for rise in rises]
         findings.add(
             f"y points down: the hip is {-rises[1]:.3g} m below the knee and the knee "
             f"{-rises[2]:.3g} m below the ankle (medians); y must point up (DESIGN §1): negate "
@@ -444,7 +547,7 @@ def _check_direction(trial: Trial, findings: _Findings) -> bool:
         )
         return False
     forward = points["mtp"][:, 0] - points["ankle"][:, 0]
-    if float(np.median(forward)) < 0:
+    if _median_below(forward, 0.0):
         findings.add(
             f"the foot points along −x (the mtp behind the ankle in {np.mean(forward < 0):.0%} "
             "of the frames): the subject walks towards −x, but x must point forward (DESIGN "
@@ -457,8 +560,8 @@ def _check_direction(trial: Trial, findings: _Findings) -> bool:
 def _check_heights(trial: Trial, findings: _Findings) -> None:
     """Each point's median height within a person's reach (units per point)."""
     for point, values in trial.points.items():
-        height = float(np.median(values[:, 1]))
-        if not HEIGHT_RANGE[0] <= height <= HEIGHT_RANGE[1]:
+        if not _median_within(values[:, 1], *HEIGHT_RANGE):
+            height = float(np.median(values[:, 1]))
             hint = _unit_hint(height, (0.0, HEIGHT_RANGE[1]), "m")
             findings.add(
                 f"column {point}_y: median height {height:.4g} m; a point of the body is "
@@ -475,14 +578,20 @@ def _check_lengths(lengths: dict[str, np.ndarray], findings: _Findings) -> None:
     """Each segment's median length within the human range, and steady over the trial."""
     for name, length in lengths.items():
         low, high = LENGTH_RANGES[name]
-        median = float(np.median(length))
-        if not low <= median <= high:
+        if not _median_within(length, low, high):
+            median = float(np.median(length))
             findings.add(
                 f"segment {_SEGMENT_NAMES[name]}: median length {median:.3g} m; a person's "
                 f"{name} is {low:g}–{high:g} m: points swapped (knee and ankle?), a point in "
                 "another unit, or the wrong marker?"
             )
             continue
+        # The percentiles lie within the shortest and longest frame, the median above the
+        # shortest: a spread within that is no finding (nor needs the percentiles).
+        shortest, longest = length.min(), length.max()
+        if shortest > 0 and (longest - shortest) / shortest <= LENGTH_SPREAD:
+            continue
+        median = float(np.median(length))
         short, long = np.percentile(length, [5, 95])
         if (long - short) / median > LENGTH_SPREAD:
             findings.add(
@@ -507,26 +616,27 @@ def _check_forces(trial: Trial, findings: _Findings) -> None:
         )
     if trial.cop is None:
         return
-    loaded = (vertical > COP_LOAD) & np.isfinite(trial.cop).all(axis=1)
+    loaded = (vertical > COP_LOAD) & np.isfinite(trial.cop[:, 0]) & np.isfinite(trial.cop[:, 1])
     if trial.contact is not None:
         loaded &= trial.contact
     if not loaded.any():
         return
-    ankle, mtp = trial.points["ankle"][loaded, 0], trial.points["mtp"][loaded, 0]
-    cop = trial.cop[loaded]
-    spread = float(np.ptp(cop[:, 1]))
+    # Column by column: a mask over (n, 2) rows costs five times more than over a column.
+    loaded_x = [trial.points[name][:, 0][loaded] for name in ("ankle", "mtp")]
+    along, height = trial.cop[:, 0][loaded], trial.cop[:, 1][loaded]
+    spread = float(np.ptp(height))
     if spread > COP_HEIGHT_SPREAD:
         findings.add(
             f"column cop_y: the centre of pressure's height varies by {spread:.3g} m over the "
             f"loaded frames; it lies on the plate's surface, at one height (within "
             f"{COP_HEIGHT_SPREAD:g} m): cop_x and cop_y swapped, or the CoP of another frame?"
         )
-    beyond = np.maximum(np.minimum(ankle, mtp) - cop[:, 0], cop[:, 0] - np.maximum(ankle, mtp))
-    away = np.maximum(beyond, np.abs(cop[:, 1]))
+    beyond = np.maximum(np.minimum(*loaded_x) - along, along - np.maximum(*loaded_x))
+    away = np.maximum(beyond, np.abs(height))
     outside = away > COP_REACH
     if outside.mean() > COP_OUTSIDE_FRACTION:
         frames = np.flatnonzero(loaded)[outside]
-        hint = _unit_hint(float(np.median(np.abs(cop[:, 0]))), (0.0, 3.0), "m")
+        hint = _unit_hint(float(np.median(np.abs(along))), (0.0, 3.0), "m")
         findings.add(
             f"columns cop_x, cop_y: the centre of pressure lies more than {COP_REACH:g} m from "
             f"the foot (ankle to mtp) in {int(outside.sum())} of the {int(loaded.sum())} loaded "
@@ -578,7 +688,7 @@ def check_trial(trial: Trial, options: Options) -> tuple[Trial, list[str]]:
     trial, clean, notes = _handle_spikes(trial, options.repair_spikes)
     if plausible_rate:
         _check_jumps(trial, clean)
-    lengths = _lengths(trial)
+    lengths = trial.segment_lengths
     _check_geometry(trial, lengths)
     if _check_direction(trial, findings):
         _check_heights(trial, findings)
@@ -653,7 +763,6 @@ def check_model(
             f"key gravity: {body.gravity:g} m/s²; on Earth it is {GRAVITY_RANGE[0]:g}–"
             f"{GRAVITY_RANGE[1]:g} m/s² (leave the key out for 9.81)"
         )
-    lengths = {name: float(np.median(values)) for name, values in _lengths(trial).items()}
     for segment in body.segments:
         kind = segment.name.removesuffix("_l").removesuffix("_r")
         if kind not in MASS_FRACTIONS:
@@ -666,16 +775,23 @@ def check_model(
                 f"{origin} ({mass:.4g} kg); a person's {kind} is {share_low:g}–{share_high:g} "
                 f"of it (Winter 2009: {winter:g}): a typo, or masses in another unit?"
             )
-        length = lengths.get(kind)
-        if length and segment.name == kind:
-            gyration = float(np.sqrt(segment.inertia / segment.mass)) / length
-            if not GYRATION_RANGE[0] <= gyration <= GYRATION_RANGE[1]:
-                findings.add(
-                    f"key segments.{segment.name}.inertia: {segment.inertia:.4g} kg m² gives a "
-                    f"radius of gyration of {gyration:.3g} × the segment's length in the trial "
-                    f"({length:.3g} m); a person's is {GYRATION_RANGE[0]:g}–"
-                    f"{GYRATION_RANGE[1]:g} ×: inertia in another unit (g m², kg cm²)?"
-                )
+        frames = trial.segment_lengths.get(kind)
+        if frames is None or segment.name != kind:
+            continue
+        radius = float(np.sqrt(segment.inertia / segment.mass))
+        # The median length lies between the shortest and the longest frame: a radius within
+        # the range over both is within it over the median, which is then not needed.
+        low, high = GYRATION_RANGE
+        if frames.min() > 0 and low <= radius / frames.max() and radius / frames.min() <= high:
+            continue
+        length = float(np.median(frames))
+        if length and not low <= radius / length <= high:
+            findings.add(
+                f"key segments.{segment.name}.inertia: {segment.inertia:.4g} kg m² gives a "
+                f"radius of gyration of {radius / length:.3g} × the segment's length in the "
+                f"trial ({length:.3g} m); a person's is {low:g}–{high:g} ×: inertia in another "
+                "unit (g m², kg cm²)?"
+            )
     return findings.close()
 
 
@@ -814,9 +930,13 @@ def check_body_weight(trial: Trial, active: np.ndarray, body: Model, options: Op
                     f"{mass:.4g} kg: {half:.4g} N); a foot carries {low:g}–{high:g} × that: "
                     "forces doubled or in another unit, or the wrong body mass?"
                 )
-    for start, end in itertools.pairwise(strikes):
-        cycle = (trial.time >= start) & (trial.time < end)
-        mean = float(vertical[cycle].mean())
+    # A cycle's frames (start <= time < end) are a run of the increasing times: a slice holds
+    # the same values in the same order as a mask would, and finds them without a pass.
+    bounds = np.searchsorted(trial.time, strikes)
+    for (start, end), first, stop in zip(
+        itertools.pairwise(strikes), bounds[:-1], bounds[1:], strict=True
+    ):
+        mean = float(vertical[first:stop].mean())
         if abs(mean / half - 1.0) > BODY_WEIGHT_TOLERANCE:
             findings.add(
                 f"column grf_y: over the gait cycle {start:.3g}–{end:.3g} s this foot's vertical "

@@ -29,7 +29,13 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..core.contacts import ANALYSED_STATES, STATE_DTYPE, STATE_REASONS, ContactModel
+from ..core.contacts import (
+    ANALYSED_STATES,
+    CONTACT_STATES,
+    STATE_DTYPE,
+    STATE_REASONS,
+    ContactModel,
+)
 from ..core.events import heel_strikes
 from ..core.inverse import inverse_dynamics
 from ..core.kinematics import SegmentKinematics, lowpass_runs, run_velocity, segment_kinematics
@@ -159,10 +165,7 @@ def resolve_model(model: Any, trial: Trial, *, body_mass: float | None = None) -
     if body_mass is None:
         raise InputError("no body model: give a model file (--model) or a body mass (--body-mass)")
     body_mass = checked_body_mass(body_mass)
-    lengths = {}
-    for name, (proximal, distal) in ONE_LEG_POINTS.items():
-        axis = trial.points[distal] - trial.points[proximal]
-        lengths[name] = float(np.mean(np.hypot(axis[:, 0], axis[:, 1])))
+    lengths = {name: float(np.mean(trial.segment_lengths[name])) for name in ONE_LEG_POINTS}
     return one_leg_model(winter_segments(float(body_mass), lengths), body_mass=float(body_mass))
 
 
@@ -172,10 +175,16 @@ def _interval(trial: Trial, start: float | None, end: float | None) -> Trial:
         return trial
     first = -np.inf if start is None else start
     last = np.inf if end is None else end
-    keep = (trial.time >= first) & (trial.time <= last)
-    if keep.sum() < 4:
+    # The frames first <= time <= last of the increasing times are one run: a slice (a mask
+    # over (n, 2) rows costs 0.2 ms per array at 10,000 frames).
+    keep = slice(
+        int(np.searchsorted(trial.time, first, side="left")),
+        int(np.searchsorted(trial.time, last, side="right")),
+    )
+    n_kept = max(keep.stop - keep.start, 0)
+    if n_kept < 4:
         raise InputError(
-            f"the interval {first:g} … {last:g} s holds {int(keep.sum())} frames; the trial runs "
+            f"the interval {first:g} … {last:g} s holds {n_kept} frames; the trial runs "
             f"{trial.time[0]:g} … {trial.time[-1]:g} s and an analysis needs at least 4",
             file=trial.source,
         )
@@ -206,7 +215,11 @@ def _check_cutoff(trial: Trial, cutoff: float | None) -> None:
     """The cutoff must lie below 0.4 × the trial's sampling rate (constant, as read)."""
     if cutoff is None:
         return
-    rate = 1.0 / float(np.median(np.diff(trial.time)))
+    steps = np.diff(trial.time)
+    # The rate (1 / the median step) is at least 1 / the longest step: no median below that.
+    if 0 < cutoff and steps.min() > 0 and cutoff < 0.4 * (1.0 / steps.max()):
+        return
+    rate = 1.0 / float(np.median(steps))
     if not 0 < cutoff < 0.4 * rate:
         raise InputError(
             f"cutoff must be above 0 and below 0.4 × the sampling rate ({0.4 * rate:g} Hz), "
@@ -238,7 +251,7 @@ def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[s
             frame=frame,
         )
     if trial.cop is not None:
-        missing = active & ~np.isfinite(trial.cop).all(axis=1)
+        missing = active & ~(np.isfinite(trial.cop[:, 0]) & np.isfinite(trial.cop[:, 1]))
         if missing.any():
             frame = int(np.argmax(missing))
             raise InputError(
@@ -628,10 +641,13 @@ def foot_on_ground(
     time = np.asarray(time, dtype=np.float64)
     grounded = np.zeros(time.shape, dtype=bool)
     if time.size >= 2:
-        for point in (np.asarray(mtp, dtype=np.float64), np.asarray(ankle, dtype=np.float64)):
-            low = point[:, 1] <= point[:, 1].min() + height
-            slow = np.hypot(*np.gradient(point, time, axis=0).T) < speed
-            grounded |= low & slow
+        # Both points in one np.gradient (the same weights for every column).
+        both = np.concatenate([np.asarray(mtp, np.float64), np.asarray(ankle, np.float64)], axis=1)
+        velocity = np.gradient(both, time, axis=0)
+        for x, y in ((0, 1), (2, 3)):
+            # The speed (np.hypot, the costly part) only where the point is low.
+            low = np.flatnonzero(both[:, y] <= both[:, y].min() + height)
+            grounded[low] |= np.hypot(velocity[low, x], velocity[low, y]) < speed
     if events:
         marks = sorted(
             [(float(t), True) for t in events.get("foot_strike", ())]
@@ -681,17 +697,22 @@ def contact_states(
     ['swing', 'stance', 'stance', 'swing', 'swing', 'unmeasured', 'unmeasured', 'swing']
     """
     active = np.asarray(active, dtype=bool)
-    state = np.where(active, "stance", "swing").astype(STATE_DTYPE)
+    # Worked out on masks, named at the end (comparing strings costs 100 us a pass).
+    swing = ~active
     if reader is not None:
         kept = np.isin(reader, tuple(STATE_REASONS)) & ~active
-        state[kept] = np.asarray(reader)[kept]
-    n_frames = state.size
-    for first, last in find_runs(np.asarray(grounded, dtype=bool) & (state == "swing")):
-        touches = (first > 0 and state[first - 1] == "stance") or (
-            last < n_frames - 1 and state[last + 1] == "stance"
-        )
+        swing &= ~kept
+    unmeasured = np.zeros(active.shape, dtype=bool)
+    n_frames = active.size
+    for first, last in find_runs(np.asarray(grounded, dtype=bool) & swing):
+        touches = (first > 0 and active[first - 1]) or (last < n_frames - 1 and active[last + 1])
         if not touches:
-            state[first : last + 1] = "unmeasured"
+            unmeasured[first : last + 1] = True
+    code = np.where(active, CONTACT_STATES.index("stance"), CONTACT_STATES.index("swing"))
+    code[unmeasured] = CONTACT_STATES.index("unmeasured")
+    state = np.array(CONTACT_STATES, dtype=STATE_DTYPE)[code]
+    if reader is not None:
+        state[kept] = np.asarray(reader)[kept]
     return state
 
 
