@@ -30,6 +30,21 @@ SHARED = ROOT.parent / "shared" / "data"
 WALK = SHARED / "opensim-walk"
 PIG = SHARED / "pig-flatfoot" / "walk.c3d"
 
+#: The OpenSim walk's TRC has no ankle or knee markers: stand-ins by a marker map (written into
+#: each run's folder), as the tests read it (tests/test_io_opensim.py).
+TRC_MAP_FILE = "trc_map.toml"
+TRC_MAP = "".join(
+    f"""[{side}]
+mtp = "{s}.Toe.Lat"
+ankle = {{ mean = ["{s}.Heel", "{s}.Midfoot.Lat"] }}
+knee = "{s}.Shank.Upper"
+shoulder = "{s}.Acromium"
+heel = "{s}.Heel"
+toe = "{s}.Toe.Tip"
+"""
+    for side, s in (("right", "R"), ("left", "L"))
+)
+
 #: Files whose bytes may differ between two runs of the same version (timings, figures).
 NOT_COMPARED = {"summary.csv"}
 COMPARED_SUFFIXES = {".csv"}
@@ -141,6 +156,8 @@ def commands() -> list[tuple[str, list[str]]]:
                     str(WALK / "raw" / "subject01_walk.trc"),
                     "--forces",
                     str(WALK / "raw" / "subject01_walk_grf.mot"),
+                    "--marker-map",
+                    TRC_MAP_FILE,
                     "--body-mass",
                     "72.6",
                     "--contralateral",
@@ -150,12 +167,12 @@ def commands() -> list[tuple[str, list[str]]]:
         ]
     pig = []
     if PIG.is_file():
+        # As a lab runs it: the file's joint centres, body mass, clock and events.
         pig = [
             ("inverse-pig", ["inverse", str(PIG), "--side", "right", "--body-mass", "66.5"]),
-            (
-                "analyze-pig",
-                ["analyze", str(PIG), "--side", "left", "--body-mass", "66.5", "--end", "2.3"],
-            ),
+            ("analyze-pig", ["analyze", str(PIG)]),
+            ("analyze-pig-left", ["analyze", str(PIG), "--side", "left"]),
+            ("validate-pig", ["validate", str(PIG)]),
         ]
     return demo + walk + pig
 
@@ -173,6 +190,7 @@ def run_all(src: Path, folder: Path) -> dict[str, tuple[int, str, str]]:
     )
     if not check.stdout.strip().startswith(str(src)):
         raise SystemExit(f"inducedgait imported from {check.stdout.strip()}, not from {src}")
+    (folder / TRC_MAP_FILE).write_text(TRC_MAP)
     results = {}
     for name, arguments in commands():
         out = [] if arguments[0] == "demo" else ["--out", name]
