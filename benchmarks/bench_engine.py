@@ -27,8 +27,11 @@ working when ``analysis`` is reorganised; what ``analyze()`` does around them (o
 contact, belt speed, the labelled Dataset and its notes) cannot be called separately and is
 printed as the remainder. The stages and the whole call are timed in turns, each a median, so
 that a load on a shared machine hits them alike; the remainder still carries their noise.
-Last, "the method's floor": the three stages no analysis can skip (the low-pass, the spline
-derivatives, the engine), against which the whole call is given as a ratio.
+Then "the method's floor": the three stages no analysis can skip (the low-pass, the spline
+derivatives, the engine), against which the whole call is given as a ratio. Last, analyze() in
+two fresh processes, with glibc's defaults and with ``MALLOC_TOP_PAD_`` set so that freed
+memory is kept for the next array: where the system is slow to hand out fresh pages (virtual
+machines), that is much of the time.
 """
 
 from __future__ import annotations
@@ -40,6 +43,8 @@ for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import platform  # noqa: E402
 import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -328,7 +333,53 @@ def main() -> None:
     ):
         print(f"{name:<44} {seconds * 1e6:9.3f} {1 / seconds:11.0f} {t_loop / seconds:7.1f}x")
     print_breakdown(*stage_times(table, walker, 6.0), n_walk)
+    print_memory_effect()
+
+
+#: glibc keeps this much freed memory for the next allocation instead of returning it to the
+#: system (``MALLOC_TOP_PAD_``, read when a process starts): 64 MiB.
+TOP_PAD = 64 << 20
+
+
+def print_memory_effect() -> None:
+    """analyze() in two fresh processes, with glibc's default and with freed memory kept.
+
+    Each large temporary array of numpy is fresh memory from the system, its pages zeroed on
+    first touch; where that is slow (virtual machines) it is a large part of the time.
+    """
+    times = {}
+    for pad in (None, TOP_PAD):
+        environment = dict(os.environ)
+        environment.pop("MALLOC_TOP_PAD_", None)
+        if pad is not None:
+            environment["MALLOC_TOP_PAD_"] = str(pad)
+        done = subprocess.run(
+            [sys.executable, __file__, "--analyze-only"],
+            env=environment,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        times[pad] = float(done.stdout.split()[-1])
+    print()
+    print("analyze() of the walk in a fresh process, us/frame (median of 5):")
+    print(f"  glibc's defaults                                      {times[None]:9.3f}")
+    print(
+        f"  MALLOC_TOP_PAD_={TOP_PAD} (freed memory kept)        {times[TOP_PAD]:9.3f}"
+        f"   ({times[None] / times[TOP_PAD]:.2f}x faster)"
+    )
+
+
+def analyze_only() -> None:
+    """Print analyze()'s median us/frame on the walk (for :func:`print_memory_effect`)."""
+    table, walker = walk_table()
+    analyze(table, walker, cutoff=6.0)
+    seconds = median_time(lambda: analyze(table, walker, cutoff=6.0), repeats=5)
+    print(f"{seconds / len(table) * 1e6:.4f}")
 
 
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:] == ["--analyze-only"]:
+        analyze_only()
+    else:
+        main()
