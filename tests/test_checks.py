@@ -16,7 +16,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from inducedgait import InputError, analyze, example_trial
-from inducedgait.analysis.checks import check_trial, frame_list
+from inducedgait.analysis.checks import NOISE_RATIO, check_trial, frame_list
 from inducedgait.analysis.legs import load_trial
 from inducedgait.analysis.pipeline import inverse
 from inducedgait.cli import main
@@ -390,6 +390,28 @@ def test_a_spike_of_three_frames_is_one_and_a_longer_excursion_is_none(walk):
     _, notes = check_trial(load_trial(changed(walk[0], knee_y=lambda f: knee_y)), Options())
     (note,) = notes
     assert "in frames 40–42, left as they are" in note
+
+
+# --- unfiltered points: a warning with --cutoff none ------------------------------------------
+
+
+def test_no_low_pass_on_noisy_markers_is_a_warning_and_on_smooth_points_none(walk):
+    points = [
+        c for c in walk[0].columns if c.endswith(("_x", "_y")) and not c.startswith(("grf", "cop"))
+    ]
+    rng = np.random.default_rng(3)
+    # Marker noise of 1 mm (a motion-capture system's), at 100 Hz: its second derivative is
+    # ~10 m/s², the walk's own accelerations a few m/s².
+    noisy = walk[0].copy()
+    noisy[points] += rng.normal(0.0, 0.001, (len(noisy), len(points)))
+    (warning,) = check_trial(load_trial(noisy), Options(cutoff=None))[1]
+    assert warning.startswith("warning: no low-pass (--cutoff none): the points' accelerations ")
+    assert "the markers look unfiltered" in warning
+    ratio = float(warning.split(" are ")[1].split(" × ")[0])
+    assert ratio > NOISE_RATIO
+    # Filtered, or smooth points without a filter: nothing to say.
+    assert check_trial(load_trial(noisy), Options())[1] == []
+    assert check_trial(load_trial(walk[0]), Options(cutoff=None))[1] == []
 
 
 def test_the_running_median_is_scipys_median_filter_to_the_bit():

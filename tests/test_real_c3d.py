@@ -287,3 +287,10 @@ def test_the_report_shows_ours_beside_the_labs_moments(result, tmp_path):
     for row in lab_comparison(result).itertuples():
         assert f"<td>{row.joint}</td><td>{row.n_frames}</td><td>{row.rms:.2f}</td>" in section
     assert (tmp_path / "lab_moments.svg").is_file()
+
+
+def test_no_low_pass_on_its_markers_is_flagged(path, result):
+    unfiltered = analyze(path, cutoff=None)
+    (warning,) = [note for note in unfiltered.attrs["notes"] if "no low-pass" in note]
+    assert "the markers look unfiltered" in warning
+    assert not any("no low-pass" in note for note in result.attrs["notes"])

@@ -57,6 +57,12 @@ model                                      a segment's mass off its human share 
 500 N and come back) are no refusal: they are reported with a warning, and replaced by straight
 lines between their neighbours only with ``repair_spikes``.
 
+**Unfiltered points**: with no low-pass asked (``cutoff=None``, ``--cutoff none``) the points'
+accelerations are compared above and below 10 Hz, where a person's hardly reach; where the part
+above is over 1.5 × the part below (RMS over the trial), the markers' noise differentiated twice
+swamps every acceleration and power, and a warning says so (the lab may have filtered them: it is
+no refusal).
+
 The limits were set on ../shared/data (the OpenSim walk's joint centres and markers, the
 Plug-in Gait C3D, both legs) and the package's synthetic trials, each with at least twice their
 largest value as margin: a point leaves its 7-frame running median by at most 1.5 cm there (a
@@ -69,13 +75,15 @@ from __future__ import annotations
 
 import functools
 import itertools
+import math
 from dataclasses import replace
 
 import numpy as np
 
 from ..core.events import heel_strikes
+from ..core.kinematics import first_and_second_derivative, lowpass
 from ..core.model import ONE_LEG_POINTS, Model
-from ..core.options import BODY_MASS_RANGE, Options, flag
+from ..core.options import BODY_MASS_RANGE, DEFAULTS, Options, flag
 from ..errors import InputError
 from ..io.trial import Trial
 
@@ -149,6 +157,13 @@ SPIKE_FRAMES = 3
 #: … this for a point (m) and this for a force (N).
 SPIKE_POSITION = 0.05
 SPIKE_FORCE = 500.0
+
+#: Unfiltered points: a person's points hardly accelerate above this frequency (Hz) …
+NOISE_FREQUENCY = 10.0
+#: … and the RMS of their accelerations above it may be this many times that below (the demo
+#: walk 0.27, the OpenSim walk's joint centres from its inverse kinematics 0.75, its markers
+#: 2.6, the Plug-in Gait C3D's points 4.0).
+NOISE_RATIO = 1.5
 
 _SEGMENT_NAMES = {name: f"{name} ({a} → {b})" for name, (a, b) in ONE_LEG_POINTS.items()}
 
@@ -694,7 +709,30 @@ def check_trial(trial: Trial, options: Options) -> tuple[Trial, list[str]]:
         _check_heights(trial, findings)
     _check_lengths(lengths, findings)
     _check_forces(trial, findings)
-    return trial, [*notes, *findings.close()]
+    return trial, [*notes, *_unfiltered(trial, options.cutoff), *findings.close()]
+
+
+def _unfiltered(trial: Trial, cutoff: float | None) -> list[str]:
+    """A warning where no low-pass is asked and the points' accelerations are mostly noise."""
+    if cutoff is not None or trial.n_frames < 6:
+        return []
+    rate = 1.0 / float(np.median(np.diff(trial.time)))
+    if NOISE_FREQUENCY >= 0.4 * rate:  # too slow a rate to tell
+        return []
+    points = np.concatenate(list(trial.points.values()), axis=1)
+    _, acceleration = first_and_second_derivative(points, trial.time)
+    _, slow = first_and_second_derivative(lowpass(points, rate, NOISE_FREQUENCY), trial.time)
+    noise, motion = float(np.mean((acceleration - slow) ** 2)), float(np.mean(slow**2))
+    if not noise > NOISE_RATIO**2 * motion:  # points at rest: neither
+        return []
+    ratio = math.sqrt(noise / motion) if motion > 0 else math.inf
+    return [
+        f"warning: no low-pass (--cutoff none): the points' accelerations above "
+        f"{NOISE_FREQUENCY:g} Hz are {ratio:.2g} × those below it (RMS over the trial), where a "
+        f"person's are a fraction: the markers look unfiltered, and their noise, differentiated "
+        f"twice, swamps every acceleration, force and power; give a cutoff ({DEFAULTS.cutoff:g} "
+        "Hz is the default) unless the lab filtered them"
+    ]
 
 
 def _body_mass(body: Model, options: Options) -> tuple[float, str]:
