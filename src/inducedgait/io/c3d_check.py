@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from .files import require_regular
+from .files import read_bytes
 
 __all__ = ["C3DLayout", "check_c3d_structure", "read_c3d_apart"]
 
@@ -209,13 +209,7 @@ def check_c3d_structure(path: str | os.PathLike[str]) -> C3DLayout:
     inducedgait.errors.InputError: no/such/walk.c3d: no such file
     """
     name = str(path)
-    require_regular(path, kind="C3D")
-    try:
-        data = Path(path).read_bytes()
-    except FileNotFoundError as err:
-        raise InputError("no such file", file=name) from err
-    except OSError as err:
-        raise InputError(f"cannot read: {err.strerror or err}", file=name) from err
+    data = read_bytes(path, kind="C3D")
     if len(data) < 2 or data[1] != 0x50:
         found = f"is {data[1]}" if len(data) >= 2 else "is missing"
         raise _bad(f"byte 1 {found}, not the C3D key 80", name)

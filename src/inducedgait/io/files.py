@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..errors import InducedGaitError, InputError
 
-__all__ = ["read_text", "require_regular"]
+__all__ = ["read_bytes", "read_text", "require_regular"]
 
 #: What a file that is not a regular one is, by its ``stat`` test.
 _SPECIAL = (
@@ -67,6 +67,51 @@ def require_regular(
     raise error(f"is {what}, not a {kind} file{why}", file=str(path))
 
 
+def read_bytes(
+    path: str | os.PathLike[str], *, kind: str, error: type[InducedGaitError] = InputError
+) -> bytes:
+    """The bytes of a regular file, every failure to read it as one clear error.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    kind : str
+        What the file should be, for messages: ``"CSV"``, ``"C3D"``.
+    error : type, default InputError
+        The error to raise, with ``file=str(path)``.
+
+    Returns
+    -------
+    bytes
+        The file's contents.
+
+    Raises
+    ------
+    InducedGaitError
+        Of type ``error``, if the file is missing, not a regular file or not readable.
+
+    Examples
+    --------
+    >>> read_bytes("no/such/walk.c3d", kind="C3D")
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.InputError: no/such/walk.c3d: no such file
+    """
+    name = str(path)
+    require_regular(path, kind=kind, error=error)
+    try:
+        return Path(path).read_bytes()
+    except FileNotFoundError as err:
+        raise error("no such file", file=name) from err
+    except IsADirectoryError as err:
+        raise error(f"is a folder, not a {kind} file", file=name) from err
+    except PermissionError as err:
+        raise error("permission denied", file=name) from err
+    except OSError as err:
+        raise error(f"cannot read: {err.strerror or err}", file=name) from err
+
+
 def read_text(
     path: str | os.PathLike[str],
     *,
@@ -105,18 +150,7 @@ def read_text(
     ...
     inducedgait.errors.InputError: no/such/walk.csv: no such file
     """
-    name = str(path)
-    require_regular(path, kind=kind, error=error)
-    try:
-        data = Path(path).read_bytes()
-    except FileNotFoundError as err:
-        raise error("no such file", file=name) from err
-    except IsADirectoryError as err:
-        raise error(f"is a folder, not a {kind} file", file=name) from err
-    except PermissionError as err:
-        raise error("permission denied", file=name) from err
-    except OSError as err:
-        raise error(f"cannot read: {err.strerror or err}", file=name) from err
+    data = read_bytes(path, kind=kind, error=error)
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as err:
@@ -125,5 +159,5 @@ def read_text(
         raise error(
             f"not UTF-8 text (byte 0x{data[err.start]:02x} at byte offset {err.start}); "
             f"save it as UTF-8 {kind}",
-            file=name,
+            file=str(path),
         ) from err
