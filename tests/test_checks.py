@@ -481,7 +481,7 @@ def test_spikes_are_the_frames_a_running_median_finds():
             walk[frame : frame + rng.integers(1, 6), rng.integers(2)] += 0.3
         walk[rng.integers(n_frames), 0] = np.nan
         signals += [(walk, 0.05), (walk, 0.2)]
-    found = _spikes(signals)
+    found = [_spikes(values, threshold) for values, threshold in signals]
     assert sum(int(frames.sum()) for frames in found) > 50
     for frames, (values, threshold) in zip(found, signals, strict=True):
         assert np.array_equal(frames, expected(values, threshold))

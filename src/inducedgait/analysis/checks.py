@@ -386,14 +386,10 @@ def _median_of_7(windows: np.ndarray) -> np.ndarray:
     return shifted[3]
 
 
-def _spikes(signals: list[tuple[np.ndarray, float]]) -> list[np.ndarray]:
-    """Frames of isolated spikes (runs of at most SPIKE_FRAMES) of each (n_frames, k) signal."""
-    return [_spike_frames(values, threshold) for values, threshold in signals]
-
-
-def _spike_frames(values: np.ndarray, threshold: float) -> np.ndarray:
-    """Frames where a coordinate leaves its running median of 2 SPIKE_FRAMES + 1 = 7 frames
-    (the edge frames repeated) by more than the threshold, in runs of at most SPIKE_FRAMES."""
+def _spikes(values: np.ndarray, threshold: float) -> np.ndarray:
+    """Frames of isolated spikes in a (n_frames, k) signal: where a coordinate leaves its
+    running median of 2 SPIKE_FRAMES + 1 = 7 frames (the edge frames repeated) by more than the
+    threshold, in runs of at most SPIKE_FRAMES."""
     from numpy.lib.stride_tricks import sliding_window_view
 
     n_frames = values.shape[0]
@@ -455,11 +451,8 @@ def _handle_spikes(trial: Trial, repair: bool) -> tuple[Trial, dict[str, np.ndar
     notes = []
     clean = {}
     points = dict(trial.points)
-    signals = [(values, SPIKE_POSITION) for values in trial.points.values()]
-    if trial.grf is not None:
-        signals.append((trial.grf, SPIKE_FORCE))
-    found = _spikes(signals)
-    for (point, values), spikes in zip(trial.points.items(), found, strict=False):
+    for point, values in trial.points.items():
+        spikes = _spikes(values, SPIKE_POSITION)
         clean[point] = _bridged(values, spikes) if spikes.any() else values
         if spikes.any():
             size = float(np.max(np.hypot(*(values - clean[point])[spikes].T)))
@@ -468,7 +461,7 @@ def _handle_spikes(trial: Trial, repair: bool) -> tuple[Trial, dict[str, np.ndar
                 points[point] = np.ascontiguousarray(clean[point])
     grf = trial.grf
     if grf is not None:
-        spikes = found[-1]
+        spikes = _spikes(grf, SPIKE_FORCE)
         if spikes.any():
             bridged = _bridged(grf, spikes)
             size = float(np.max(np.abs(grf - bridged)[spikes]))
