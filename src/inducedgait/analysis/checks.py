@@ -319,15 +319,7 @@ def _check_rate(trial: Trial, findings: _Findings, cutoff: float | None) -> bool
             f"cutoff {cutoff:g} Hz: below {MIN_CUTOFF:g} Hz the filter removes the gait itself "
             "(a stride lasts about a second; 6 Hz is usual)"
         )
-    steps = np.diff(trial.time)
-    # rate = 1 / median step lies within the rates of the shortest and the longest step.
-    if (
-        steps.min() > 0
-        and RATE_RANGE[0] <= 1.0 / steps.max()
-        and 1.0 / steps.min() <= RATE_RANGE[1]
-    ):
-        return True
-    step = float(np.median(steps))
+    step = trial.frame_step
     rate = 1.0 / step
     if RATE_RANGE[0] <= rate <= RATE_RANGE[1]:
         return True
@@ -709,7 +701,7 @@ def _unfiltered(trial: Trial, cutoff: float | None) -> list[str]:
     """A warning where no low-pass is asked and the points' accelerations are mostly noise."""
     if cutoff is not None or trial.n_frames < 6:
         return []
-    rate = 1.0 / float(np.median(np.diff(trial.time)))
+    rate = 1.0 / trial.frame_step
     if NOISE_FREQUENCY >= 0.4 * rate:  # too slow a rate to tell
         return []
     points = np.concatenate(list(trial.points.values()), axis=1)
@@ -1006,7 +998,7 @@ def check_other_leg(trial: Trial, other: Trial) -> None:
     """
 
     def describe(t: Trial) -> str:
-        rate = 1.0 / float(np.median(np.diff(t.time)))
+        rate = 1.0 / t.frame_step
         return f"{t.n_frames} frames at {rate:.4g} Hz over {t.time[0]:.4g}–{t.time[-1]:.4g} s"
 
     same = trial.n_frames == other.n_frames and np.allclose(

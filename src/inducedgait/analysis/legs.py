@@ -215,11 +215,7 @@ def _check_cutoff(trial: Trial, cutoff: float | None) -> None:
     """The cutoff must lie below 0.4 × the trial's sampling rate (constant, as read)."""
     if cutoff is None:
         return
-    steps = np.diff(trial.time)
-    # The rate (1 / the median step) is at least 1 / the longest step: no median below that.
-    if 0 < cutoff and steps.min() > 0 and cutoff < 0.4 * (1.0 / steps.max()):
-        return
-    rate = 1.0 / float(np.median(steps))
+    rate = 1.0 / trial.frame_step
     if not 0 < cutoff < 0.4 * rate:
         raise InputError(
             f"cutoff must be above 0 and below 0.4 × the sampling rate ({0.4 * rate:g} Hz), "

@@ -98,6 +98,19 @@ class Trial:
         return int(self.time.shape[0])
 
     @cached_property
+    def frame_step(self) -> float:
+        """The median time between two frames, computed once per trial (the checks of the
+        sampling rate and of the cutoff ask for it). Units: s.
+
+        Examples
+        --------
+        >>> points = {name: np.zeros((3, 2)) for name in POINTS}
+        >>> Trial(np.array([0.0, 0.01, 0.02]), points).frame_step
+        0.01
+        """
+        return float(np.median(np.diff(self.time)))
+
+    @cached_property
     def segment_lengths(self) -> dict[str, np.ndarray]:
         """Each one-leg segment's length per frame, where the trial has its two points.
 
