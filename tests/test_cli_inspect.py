@@ -115,3 +115,15 @@ def test_other_labs_files_are_listed_without_a_traceback(capsys, name):
     status, lines, err = inspect(capsys, str(path))
     assert (status, err) == (0, "")
     assert lines.count("  every point filled") == 2
+
+
+def test_events_outside_the_files_clock_are_marked(capsys):
+    # Plug-in Gait's full-body trial: its EVENT list holds strikes at 0 s, before its clock.
+    path = SHARED / "btk-samples" / "PiG" / "PiG_Motion-FlatFoot-Full.c3d"
+    if not path.is_file():
+        pytest.skip(f"shared data not found at {path}")
+    status, lines, _ = inspect(capsys, str(path))
+    assert status == 0
+    right = next(line for line in lines if line.startswith("events, right:"))
+    assert "0.000 (outside)" in right and "2.020, 4.050 s" in right
+    assert any("events lie outside its clock (1.47–4.61 s)" in line for line in lines)

@@ -192,6 +192,8 @@ def _plates(plates: tuple[Any, ...], notes: tuple[str, ...]) -> list[str]:
 
 def _subject(markers: Any) -> list[str]:
     """Subject (label prefixes), body mass and height with their source, events."""
+    import numpy as np
+
     prefixes = sorted({label.rsplit(":", 1)[0] for label in markers.labels if ":" in label})
     lines = [
         f"subject: {', '.join(prefixes)} (the labels' prefix)"
@@ -206,13 +208,27 @@ def _subject(markers: Any) -> list[str]:
     if markers.height is not None:
         lines.append(f"height: {markers.height:.4g} m")
     if markers.events:
+        first, last = float(markers.time[0]), float(markers.time[-1])
+        step = float(np.median(np.diff(markers.time))) if markers.time.size > 1 else 0.0
+        outside = 0
         for side, kinds in markers.events.items():
-            listed = "; ".join(
-                f"{kind.replace('_', ' ')} {', '.join(f'{t:.3f}' for t in times)} s"
-                for kind, times in kinds.items()
-                if len(times)
+            listed = []
+            for kind, times in kinds.items():
+                if not len(times):
+                    continue
+                marked = []
+                for time in times:
+                    out = not first - step / 2 <= time <= last + step / 2
+                    outside += out
+                    marked.append(f"{time:.3f}" + (" (outside)" if out else ""))
+                listed.append(f"{kind.replace('_', ' ')} {', '.join(marked)} s")
+            lines.append(f"events, {side}: {'; '.join(listed) or 'none'}")
+        if outside:
+            lines.append(
+                f"note: {outside} of the file's events lie outside its clock ({first:.6g}–"
+                f"{last:.6g} s): the analysis leaves them out and checks the rest against the "
+                "plates and the kinematics"
             )
-            lines.append(f"events, {side}: {listed or 'none'}")
     else:
         lines.append("events: none in the file")
     return lines
