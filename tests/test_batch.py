@@ -262,6 +262,7 @@ def test_every_setting_and_the_bytes_of_every_file_enter_the_hash(tmp_path):
         "seed": 3,
         "kinematics": "measured",
         "reserve_moment": 10.0,
+        "activation_exponent": 3.0,
         "validate": True,
         "report": True,
     }

@@ -224,3 +224,55 @@ def test_perrys_phases_follow_the_other_foot(walking):
     total = table[table.source == "total"].set_index(["stance", "phase"])
     assert_allclose(summed.values, total.loc[summed.index, ["hat_upward", "com_forward"]].values,
                     atol=1e-9)  # fmt: skip
+
+
+def test_the_cost_exponent_reaches_static_optimisation(walking):
+    from inducedgait.analysis.legs import load_trial, prepare_leg
+    from inducedgait.analysis.muscles import muscle_moments_of
+    from inducedgait.core.options import Options
+
+    right, _, mass = walking
+    leg = prepare_leg(load_trial(right), Options(body_mass=mass))
+    moments, _ = leg.joint_moments()
+    shared = {}
+    for exponent in (2.0, 3.0):
+        notes = []
+        shared[exponent] = muscle_moments_of(
+            leg, leg.body, leg.kinematics, moments, "lower-limb", False, notes, 1.0, exponent
+        )
+        total = sum(shared[exponent].moments.values()) + shared[exponent].reserve
+        # The identity the optimiser holds per frame (round-off of moments of ~1e2 N m).
+        assert_allclose(total, moments, rtol=0, atol=1e-9)
+        assert any(("(f/F_max)^3 +" in n) == (exponent == 3.0) for n in notes)
+    # A higher exponent spreads the moment over more muscles: the largest activation of a
+    # frame falls on most frames (not a theorem per frame, so the median).
+    peak = {p: np.nanmax(s.force / s.max_force, axis=1) for p, s in shared.items()}
+    loaded = peak[2.0] > 0.05
+    assert loaded.sum() > 50
+    assert np.median(peak[3.0][loaded] / peak[2.0][loaded]) < 0.97
+
+
+@pytest.mark.parametrize("exponent", ["1", "0.5", "nan"])
+def test_an_exponent_of_one_or_less_is_refused_in_one_line(exponent, capsys, tmp_path):
+    from inducedgait.cli import main
+
+    walk = tmp_path / "walk.csv"
+    example_trial().to_csv(walk, index=False)
+    with pytest.raises(SystemExit) as stop:
+        main(
+            [
+                "analyze",
+                str(walk),
+                "--activation-exponent",
+                exponent,
+                "--out",
+                str(tmp_path / "out"),
+            ]
+        )
+    assert stop.value.code == 2
+    (error,) = capsys.readouterr().err.strip().splitlines()
+    assert error.startswith("error: ") and "--activation-exponent" in error
+    assert "minimiser not unique" in error
+    assert not (tmp_path / "out").exists()
+    with pytest.raises(InputError, match="activation exponent must be a number > 1"):
+        analyze(example_trial(), body_mass=70.0, activation_exponent=1.0)

@@ -146,6 +146,7 @@ def muscle_moments_of(
     per_unit: bool,
     notes: list[str],
     reserve: float = DEFAULTS.reserve_moment,
+    exponent: float = DEFAULTS.activation_exponent,
 ) -> MuscleSources:
     """One source per muscle: its moments ``R(theta) f`` at every joint (Hof & Otten eq. 6).
 
@@ -171,6 +172,8 @@ def muscle_moments_of(
         Warnings, the sources' names and the reserves are appended.
     reserve : float, default DEFAULTS.reserve_moment
         The reserve actuators' reference moment ``M_ref`` of static optimisation. Units: N m.
+    exponent : float, default DEFAULTS.activation_exponent
+        ``p`` of static optimisation's cost ``Σ (f / F_max)^p``, > 1. Units: 1.
 
     Returns
     -------
@@ -273,7 +276,7 @@ def muscle_moments_of(
         )
     if optimised and not per_unit:
         forces[:, optimised], reserves = _optimised(
-            arms, max_force, moments, by_muscle, optimised, names, reserve, notes
+            arms, max_force, moments, by_muscle, optimised, names, (reserve, exponent), notes
         )
     by_muscle = {
         muscle.name: by_muscle.get(muscle.name, arms[:, :, i] * forces[:, i, None])
@@ -323,10 +326,14 @@ def _optimised(
     by_muscle: dict[str, np.ndarray],
     optimised: list[int],
     names: tuple[str, ...],
-    reserve: float,
+    costs: tuple[float, float],
     notes: list[str],
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Forces of the optimised muscles and the reserves, where the moments are known."""
+    """Forces of the optimised muscles and the reserves, where the moments are known.
+
+    ``costs`` are the reserves' reference moment (N m) and the muscles' exponent.
+    """
+    reserve, exponent = costs
     spanned = sorted({j for j in range(len(names)) if np.any(arms[:, j, optimised] != 0)})
     left = moments - sum(by_muscle.values(), np.zeros_like(moments))
     target = left[:, spanned]
@@ -340,13 +347,22 @@ def _optimised(
             max_force[optimised],
             target[known],
             reserve=reserve,
+            exponent=exponent,
         )
         forces[known] = shared.force
         reserves[np.ix_(known, spanned)] = shared.reserve
+        unsolved = np.flatnonzero(known)[~shared.converged]
+        if unsolved.size:
+            notes.append(
+                f"warning: static optimisation did not reach its tolerance on {unsolved.size} "
+                f"frames (first: frame {unsolved[0]}); their forces are its last iterate, the "
+                "reserves take what they leave of the moments"
+            )
     joints = [names[j] for j in spanned]
     peaks = np.nanmax(np.abs(reserves[:, spanned]), axis=0) if known.any() else []
+    power = "²" if exponent == 2.0 else f"^{exponent:g}"
     notes.append(
-        "static optimisation (Σ (f/F_max)² + Σ (M_res/"
+        f"static optimisation (Σ (f/F_max){power} + Σ (M_res/"
         f"{reserve:g} N m)², 0 ≤ f ≤ F_max) of {', '.join(joints)} moments over "
         f"{int(known.sum())} frames; reserve moments (what the muscles cannot make) peak at "
         + ", ".join(f"{joint} {peak:.2g} N m" for joint, peak in zip(joints, peaks, strict=False))

@@ -68,6 +68,7 @@ def analyze(
     seed: int = DEFAULTS.seed,
     kinematics: str = DEFAULTS.kinematics,
     reserve_moment: float = DEFAULTS.reserve_moment,
+    activation_exponent: float = DEFAULTS.activation_exponent,
 ) -> xr.Dataset:
     """Induced accelerations, reaction forces and powers of every source (Hof & Otten 2005).
 
@@ -216,6 +217,7 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
             options.per_unit,
             notes,
             options.reserve_moment,
+            options.activation_exponent,
         )
         by_muscle = muscles.moments
     parts = muscle_loads(body, by_muscle)

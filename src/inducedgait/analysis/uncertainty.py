@@ -204,7 +204,7 @@ def _muscle_parts(
 ) -> dict[str, np.ndarray]:
     """Each muscle's load, its arms beyond the shared joint scaled by its version's factor.
 
-    ``optimised`` = ``(lengths, max_force, reserve)`` for muscles shared by static
+    ``optimised`` = ``(lengths, max_force, reserve, exponent)`` for muscles shared by static
     optimisation: their arms (all of them scaled by the factor) and the joint moments the others
     leave are shared again in every version, so that the band holds the spread of the
     moment arms and of the sharing they cause.
@@ -235,7 +235,7 @@ def _muscle_parts(
         parts[muscle.name] = moment
     chosen = [i for i, m in enumerate(muscles) if m.optimised and m.name not in parts]
     if chosen:
-        lengths, max_force, reserve = optimised
+        lengths, max_force, reserve, exponent = optimised
         arms = moment_arm_matrix(tuple(muscles[i] for i in chosen), names, angle, lengths)
         arms = arms * factor[:, None, chosen]
         spanned = sorted({j for j in range(len(names)) if np.any(arms[:, j] != 0)})
@@ -245,7 +245,11 @@ def _muscle_parts(
         force = np.full((angle.shape[0], len(chosen)), np.nan)
         if known.any():
             force[known] = share_moments(
-                arms[known][:, spanned], max_force[chosen], target[known], reserve=reserve
+                arms[known][:, spanned],
+                max_force[chosen],
+                target[known],
+                reserve=reserve,
+                exponent=exponent,
             ).force
         for k, i in enumerate(chosen):
             parts[muscles[i].name] = arms[:, :, k] * force[:, k, None]
@@ -369,7 +373,12 @@ def monte_carlo(
             max_force[with_max] = max_forces(
                 tuple(muscles[i] for i in with_max), whole_body_mass(leg.body, [])
             )
-        optimised = (segment_lengths(leg.kinematics), max_force, options.reserve_moment)
+        optimised = (
+            segment_lengths(leg.kinematics),
+            max_force,
+            options.reserve_moment,
+            options.activation_exponent,
+        )
     columns = {
         m.name: np.ones(n_frames) if options.per_unit else trial.extra[m.force]
         for m in muscles

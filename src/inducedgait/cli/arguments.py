@@ -129,7 +129,8 @@ def _help(option_field: Field) -> str:
     default = DEFAULTS.as_text()[option_field.name]
     if isinstance(option_field.default, bool):
         default = ""
-    unit = f" {option.unit}" if option.unit else ""
+    # A pure number (unit "1") shows its default bare.
+    unit = f" {option.unit}" if option.unit and option.unit != "1" else ""
     if default:
         shown = f" (default {default}{unit})"
     else:

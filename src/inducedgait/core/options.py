@@ -194,6 +194,10 @@ def _number(kind: str, accept: Callable[[float], bool]) -> Callable[[str], float
     return parse
 
 
+#: What static optimisation's exponent must be, and why (issue 21).
+EXPONENT_KIND = (
+    "a number > 1 (at p = 1 the cost Σ f/F_max is linear and its minimiser not unique in general)"
+)
 positive_mass = _number("a positive number of kg", lambda value: value > 0)
 non_negative_force = _number("a number >= 0 N", lambda value: value >= 0)
 time_point = _number("a finite number of s", lambda value: True)
@@ -384,6 +388,7 @@ NOT_APPLICABLE: dict[tuple[str, str], str] = {
             "model_kind",
             "muscles",
             "reserve_moment",
+            "activation_exponent",
             "per_unit",
             "belt_speed",
             "uncertainty",
@@ -757,6 +762,20 @@ class Options:
             python_type="float",
         ),
     )
+    # Issue 21 (every major muscle): static optimisation's cost exponent.
+    activation_exponent: float = field(
+        default=2.0,
+        metadata=_meta(
+            help="static optimisation of --muscles lower-limb: p of the muscles' cost "
+            "Σ (f/F_max)^p (OpenSim's activation exponent), any p > 1 (at p = 1 the cost is "
+            "linear and its minimiser not unique in general)",
+            group="analysis",
+            parse=_number(EXPONENT_KIND, lambda value: value > 1),
+            metavar="P",
+            unit="1",
+            python_type="float",
+        ),
+    )
 
     def __post_init__(self) -> None:
         if self.model is not None and self.body_mass is not None:
@@ -846,6 +865,11 @@ class Options:
             isinstance(reserve, int | float) and math.isfinite(reserve) and reserve > 0
         ):
             raise InputError(f"reserve moment must be > 0 N m, got {reserve!r}")
+        exponent = self.activation_exponent
+        if isinstance(exponent, bool) or not (
+            isinstance(exponent, int | float) and math.isfinite(exponent) and exponent > 1
+        ):
+            raise InputError(f"activation exponent must be {EXPONENT_KIND}, got {exponent!r}")
         muscles = self.muscles
         if muscles is not None and not isinstance(muscles, str | os.PathLike | tuple):
             raise InputError(
