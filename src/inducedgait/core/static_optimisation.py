@@ -54,8 +54,10 @@ MAX_ITERATIONS = 100
 #: Steps of a line search at most.
 MAX_SEARCH = 30
 #: A step is long enough where the dual's slope along it has fallen below this share of its
-#: start. Units: 1.
-SLOPE_SHARE = 0.01
+#: start, and not too long while it is above minus :data:`OVERSHOOT` of it (then the dual has
+#: risen, or fallen by no more than that share of the first-order gain). Units: 1.
+SLOPE_SHARE = 0.1
+OVERSHOOT = 1e-3
 #: Armijo's share of the first-order gain that the full step must make (``p = 2``). Units: 1.
 ARMIJO = 1e-4
 #: The activation below which ``da/ds`` is that at the floor. Units: 1.
@@ -246,7 +248,7 @@ def _search(
     rise = np.einsum("jn,jn->n", step, residual)
     t = np.ones(s.shape[1])
     end, bend, found = slope(t, s, u, lam, step, target)
-    short = end < -SLOPE_SHARE * rise
+    short = end < -OVERSHOOT * rise
     if e == 1.0:
         # p = 2: the full step where it raises the dual by Armijo's share of the first order.
         gain = (
@@ -260,7 +262,7 @@ def _search(
     # Safeguarded Newton on φ' over the bracket [lo, hi] (φ'(lo) > 0 > φ'(hi)), from t = 1.
     index = np.flatnonzero(short)
     open_, ss, uu, ll, dd, mm = index, *(v[:, index] for v in (s, u, lam, step, target))
-    goal = SLOPE_SHARE * rise[index]
+    goal, floor = SLOPE_SHARE * rise[index], -OVERSHOOT * rise[index]
     lo, hi = np.zeros(index.size), np.ones(index.size)
     trial, value, bend, last = hi.copy(), end[index], bend[index], np.full(index.size, np.inf)
     for _ in range(MAX_SEARCH):
@@ -271,20 +273,21 @@ def _search(
         trial = np.where(inside, newton, 0.5 * (lo + hi))
         last = np.abs(value)
         value, bend, _ = slope(trial, ss, uu, ll, dd, mm)
-        ok = np.abs(value) <= goal
+        ok = (value <= goal) & (value >= floor)
         t[open_[ok]] = trial[ok]
         up = value > 0
         lo, hi = np.where(up, trial, lo), np.where(up, hi, trial)
         if ok.all():
             return t, None
         keep = ~ok
-        open_, goal, lo, hi, trial, value, bend, last = (
-            v[keep] for v in (open_, goal, lo, hi, trial, value, bend, last)
+        open_, goal, floor, lo, hi, trial, value, bend, last = (
+            v[keep] for v in (open_, goal, floor, lo, hi, trial, value, bend, last)
         )
         ss, uu, ll, dd, mm = (v.compress(keep, axis=-1) for v in (ss, uu, ll, dd, mm))
     # The bracket has closed on a kink (p > 2: a muscle turning on, its slope unbounded
-    # there): its middle, which starts the next step on the kink.
-    t[open_] = 0.5 * (lo + hi)
+    # there): the end that still rises, or if none did the other, which starts the next step
+    # on the kink.
+    t[open_] = np.where(lo > 0, lo, hi)
     return t, None
 
 
