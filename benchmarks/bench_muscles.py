@@ -1,14 +1,16 @@
 """Static optimisation of 10,000 frames × 9 muscles, against scipy frame by frame.
 
-Run: ``OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/bench_muscles.py`` from the
-repository. The frames are the package's synthetic walk (its joint angles and inverse-dynamics
-moments) repeated to 10,000 frames, and the same number of random postures in the walking
-ranges with random moments (σ = 80 N m at each joint: many frames beyond the muscles, a hard
-case for an active set). Timed (median of 7; wall time, and this process's CPU time, which
-other jobs on a shared machine do not lengthen): ``share_moments`` on all frames at once, and
-the baseline, scipy's ``lsq_linear`` (BVLS) frame by frame on 200 frames, scaled to 10,000.
-Printed: the times, their ratios, the Newton steps, the largest force difference to scipy on
-the subsample, and the moment arms' time (the path geometry, once per analysis).
+Run: ``OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 python benchmarks/bench_muscles.py [P ...]``
+from the repository (default exponents ``P``: 2 and 3). The frames are the package's
+synthetic walk (its joint angles and inverse-dynamics moments) repeated to 10,000 frames, and
+the same number of random postures in the walking ranges with random moments (σ = 80 N m at
+each joint: many frames beyond the muscles, a hard case for an active set). Timed (median of
+7; wall time, and this process's CPU time, which other jobs on a shared machine do not
+lengthen): ``share_moments`` on all frames at once, and the baseline frame by frame, scaled
+to 10,000: for p = 2 scipy's ``lsq_linear`` (BVLS) on 200 frames, for another p scipy's
+SLSQP on the primal on 50 frames. Printed: the times, their ratios, the Newton steps, the
+largest force difference to scipy on the subsample, and the moment arms' time (the path
+geometry, once per analysis).
 """
 
 from __future__ import annotations
@@ -16,10 +18,11 @@ from __future__ import annotations
 import os
 import platform
 import statistics
+import sys
 import time
 
 import numpy as np
-from scipy.optimize import lsq_linear
+from scipy.optimize import lsq_linear, minimize
 
 from inducedgait.analysis.legs import load_trial, prepare_leg
 from inducedgait.core.muscle_paths import BODIES, GAIT10DOF18MUSC, path_moment_arms
@@ -28,7 +31,7 @@ from inducedgait.core.static_optimisation import share_moments
 from inducedgait.synthetic.walking import WALKING_BODY_MASS, walking_trials
 
 N_FRAMES = 10_000
-N_BASELINE = 200
+N_BASELINE = {2.0: 200}  # frames of the baseline per exponent (SLSQP, slower: 50)
 REPEATS = 7
 MAX_FORCE = np.array([path.max_isometric_force for path in GAIT10DOF18MUSC.values()])
 
@@ -74,14 +77,34 @@ def random_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     return angle, rng.normal(0.0, 80.0, (N_FRAMES, 3))
 
 
-def baseline(arms: np.ndarray, moments: np.ndarray) -> np.ndarray:
-    """scipy's BVLS per frame: min |a|² + |m − R F a|² over 0 <= a <= 1 (reserves of 1 N m)."""
+def baseline(arms: np.ndarray, moments: np.ndarray, exponent: float) -> np.ndarray:
+    """scipy per frame (reserves of 1 N m): for p = 2 BVLS, min |a|² + |m − R F a|² over
+    0 <= a <= 1; else SLSQP, min Σ a^p + |y|² subject to R F a + y = m, 0 <= a <= 1."""
     forces = []
     for r, m in zip(arms, moments, strict=True):
-        matrix = np.vstack([np.eye(r.shape[1]), r * MAX_FORCE])
-        target = np.concatenate([np.zeros(r.shape[1]), m])
-        forces.append(lsq_linear(matrix, target, bounds=(0.0, 1.0), method="bvls").x * MAX_FORCE)
+        if exponent == 2.0:
+            matrix = np.vstack([np.eye(r.shape[1]), r * MAX_FORCE])
+            target = np.concatenate([np.zeros(r.shape[1]), m])
+            found = lsq_linear(matrix, target, bounds=(0.0, 1.0), method="bvls").x
+        else:
+            found = _slsqp(r * MAX_FORCE, m, exponent)
+        forces.append(found[: r.shape[1]] * MAX_FORCE)
     return np.array(forces)
+
+
+def _slsqp(matrix: np.ndarray, moment: np.ndarray, exponent: float) -> np.ndarray:
+    """SLSQP on the primal of one frame: activations, then reserves (N m)."""
+    n = matrix.shape[1]
+    whole = np.hstack([matrix, np.eye(matrix.shape[0])])
+    return minimize(
+        lambda x: np.sum(x[:n] ** exponent) + np.sum(x[n:] ** 2),
+        np.concatenate([np.full(n, 0.1), moment]),
+        jac=lambda x: np.concatenate([exponent * x[:n] ** (exponent - 1), 2 * x[n:]]),
+        bounds=[(0.0, 1.0)] * n + [(None, None)] * matrix.shape[0],
+        constraints=[{"type": "eq", "fun": lambda x: whole @ x - moment, "jac": lambda x: whole}],
+        method="SLSQP",
+        options={"ftol": 1e-15, "maxiter": 1000},
+    ).x
 
 
 def timed(function, *arguments) -> tuple[float, float, object]:
@@ -96,6 +119,7 @@ def timed(function, *arguments) -> tuple[float, float, object]:
 
 
 def main() -> None:
+    exponents = [float(text) for text in sys.argv[1:]] or [2.0, 3.0]
     rng = np.random.default_rng(0)
     print(
         f"{platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, BLAS threads "
@@ -104,19 +128,25 @@ def main() -> None:
     )
     for label, (angle, moments) in (("walk", walk_case()), ("random", random_case(rng))):
         _, arm_cpu, arms = timed(path_moment_arms, angle, dict.fromkeys(BODIES, 1.0))
-        ours, ours_cpu, shared = timed(share_moments, arms, MAX_FORCE, moments)
-        pick = rng.choice(N_FRAMES, N_BASELINE, replace=False)
-        theirs, theirs_cpu, forces = timed(baseline, arms[pick], moments[pick])
-        theirs, theirs_cpu = (t * N_FRAMES / N_BASELINE for t in (theirs, theirs_cpu))
-        difference = np.abs(forces - shared.force[pick]).max()
-        print(
-            f"{label:>6}: share_moments {1e3 * ours:6.1f} ms wall, {1e3 * ours_cpu:6.1f} ms CPU "
-            f"({shared.iterations} Newton steps, {int(shared.converged.sum())} of {N_FRAMES} "
-            f"converged); scipy BVLS per frame {1e3 * theirs:7.0f} ms wall, "
-            f"{1e3 * theirs_cpu:7.0f} ms CPU (from {N_BASELINE} frames); ratio "
-            f"{theirs / ours:5.1f} wall, {theirs_cpu / ours_cpu:5.1f} CPU; largest force "
-            f"difference {difference:.1e} N; moment arms {1e3 * arm_cpu:.0f} ms CPU"
-        )
+        for exponent in exponents:
+            ours, ours_cpu, shared = timed(
+                lambda a=arms, m=moments, p=exponent: share_moments(a, MAX_FORCE, m, exponent=p)
+            )
+            n_baseline = N_BASELINE.get(exponent, 50)
+            pick = rng.choice(N_FRAMES, n_baseline, replace=False)
+            theirs, theirs_cpu, forces = timed(baseline, arms[pick], moments[pick], exponent)
+            theirs, theirs_cpu = (t * N_FRAMES / n_baseline for t in (theirs, theirs_cpu))
+            difference = np.abs(forces - shared.force[pick]).max()
+            solver = "BVLS" if exponent == 2.0 else "SLSQP"
+            print(
+                f"{label:>6} p = {exponent:g}: share_moments {1e3 * ours:6.1f} ms wall, "
+                f"{1e3 * ours_cpu:6.1f} ms CPU ({shared.iterations} Newton steps, "
+                f"{int(shared.converged.sum())} of {N_FRAMES} converged); scipy {solver} per "
+                f"frame {1e3 * theirs:7.0f} ms wall, {1e3 * theirs_cpu:7.0f} ms CPU (from "
+                f"{n_baseline} frames); ratio {theirs / ours:5.1f} wall, "
+                f"{theirs_cpu / ours_cpu:5.1f} CPU; largest force difference {difference:.1e} N"
+            )
+        print(f"{label:>6}: moment arms {1e3 * arm_cpu:.0f} ms CPU")
     print(f"load average {os.getloadavg()[0]:.1f} (wall times on a busy machine are longer)")
 
 

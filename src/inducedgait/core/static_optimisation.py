@@ -24,9 +24,11 @@ joints) solve per frame (Cramer's rule), and the frames already solved drop out.
 2`` the map is piecewise linear and the step a semismooth Newton step (a primal-dual
 active-set method: the closed form of the equality-constrained least squares on the muscles
 off their bounds, the others clamped). The full step is taken where it raises the dual
-(Armijo, ``p = 2``) or where the dual's slope along it has fallen to
-:data:`SLOPE_SHARE` of its start; elsewhere a safeguarded Newton iteration on that slope (the
-residual projected on the step: no cancellation near the solution) finds the step length.
+(Armijo, ``p = 2``) or where the dual's slope along it is still above ``-``:data:`OVERSHOOT`
+of its start; elsewhere a safeguarded Newton iteration on that slope (the residual projected
+on the step: no cancellation near the solution) finds a length where the slope lies between
+``-``:data:`OVERSHOOT` and :data:`SLOPE_SHARE` of its start: near the line's maximum, the
+dual risen or fallen by no more than ``OVERSHOOT`` of its first-order gain.
 Where an activation is below :data:`ACTIVATION_FLOOR` its curvature ``da/ds`` is taken at the
 floor (for ``p > 2`` it grows without bound at 0): the line search makes up for the model.
 
