@@ -1,5 +1,6 @@
 """Muscle paths of gait10dof18musc: splines, joint-angle mapping, moment arms and their signs."""
 
+import itertools
 import math
 
 import numpy as np
@@ -104,8 +105,108 @@ def test_moment_arms_are_the_perpendicular_distance_of_the_last_piece_across_the
             previous = turn(shank, points[before].location)
             u = (previous - insertion) / np.linalg.norm(previous - insertion)
             r = insertion - ankle_centre
-            # Central differences of ±1e-4 rad: error ~ L''' h² ~ 1e-9 m.
-            assert_allclose(arms[i, 2, k], r[0] * u[1] - r[1] * u[0], atol=1e-8)
+            # Central differences of ±1e-6 rad: round-off ~ 1e-16 L / h ~ 1e-10 m.
+            assert_allclose(arms[i, 2, k], r[0] * u[1] - r[1] * u[0], atol=1e-9)
+
+
+def _turn(angle, v):
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([c * v[0] - s * v[1], s * v[0] + c * v[1]])
+
+
+def _cross(w):
+    """ẑ × w in the plane."""
+    return np.array([-w[1], w[0]])
+
+
+def _points_and_their_motion(path, q):
+    """The active path points at the model's coordinates q (pelvis fixed at 0) and ∂P/∂q.
+
+    Each body's frame from the joint offsets of the .osim file: femur at the hip centre turned
+    by q_hip; tibia at the knee's moving centre t(q_knee) in the femur frame, turned by q_hip +
+    q_knee; calcaneus at the ankle (talus origin) and its offset, turned by the ankle too. A
+    point on a body distal to a joint moves, as that joint's coordinate turns, about the
+    joint's centre: ∂P/∂q = ẑ × (P − centre), plus at the knee the drift of the tibia's origin
+    R(q_hip) t'(q_knee), and a moving point's drift in its tibia frame.
+    """
+    hip_q, knee_q, ankle_q = q
+    h = 1e-6  # central differences of the knee's splines only: error ~ h² t''' ~ 1e-13 m
+    grid = np.array([knee_q - h, knee_q, knee_q + h])
+    centre = muscle_paths._knee_centre(grid)
+    hip = np.array(muscle_paths._HIP)
+    tibia = hip + _turn(hip_q, centre[1])
+    drift = _turn(hip_q, (centre[2] - centre[0]) / (2 * h))
+    shank = hip_q + knee_q
+    ankle = tibia + _turn(shank, muscle_paths._ANKLE)
+    calcaneus = ankle + _turn(shank + ankle_q, muscle_paths._CALCANEUS)
+    found = []
+    for point in path.points:
+        if point.active is not None:
+            name, low, high = point.active
+            if not low <= q[muscle_paths.COORDINATES.index(name)] <= high:
+                continue
+        motion = np.zeros((3, 2))
+        if point.body == "pelvis":
+            position = np.array(point.location)
+        elif point.body == "femur":
+            position = hip + _turn(hip_q, point.location)
+        elif point.body == "tibia":
+            local = np.array(point.location)
+            if point.moving is not None:
+                knots, xs, ys = point.moving
+                xy = np.stack([muscle_paths._spline(knots, v, grid) for v in (xs, ys)], 1)
+                local = xy[1]
+                motion[1] += _turn(shank, (xy[2] - xy[0]) / (2 * h))
+            position = tibia + _turn(shank, local)
+        else:
+            position = calcaneus + _turn(shank + ankle_q, point.location)
+            motion[2] = _cross(position - ankle)
+        if point.body in ("tibia", "calcn"):
+            motion[1] += drift + _cross(position - tibia)
+        if point.body != "pelvis":
+            motion[0] = _cross(position - hip)
+        found.append((position, motion))
+    return found
+
+
+#: Sample postures (deg: hip flexion, knee angle, ankle angle): upright, the walking ranges'
+#: ends and middles.
+SAMPLE_ANGLES = [
+    (hip, knee, ankle)
+    for hip in (-20.0, 0.0, 15.0, 35.0)
+    for knee in (-65.0, -40.0, -15.0, 0.0)
+    for ankle in (-20.0, 0.0, 15.0)
+]
+
+
+def test_every_moment_arm_is_the_moment_of_the_tension_about_the_joint_centre():
+    # The model's own moment-arm tables (OpenSim MuscleAnalysis output) were not found (the
+    # README's muscles section says where we looked). An independent formulation instead: the
+    # virtual work of a unit tension along the path, -dL/dq = -Σ û_k · (∂P_k+1/∂q - ∂P_k/∂q)
+    # over its straight pieces (û_k along piece k); for a piece across a pin joint the moment
+    # of the tension about the joint centre, (P - centre) × u, the perpendicular distance of
+    # its line; at the knee about the tibia's moving origin with its drift, the quadriceps'
+    # moving points with theirs. Against the code's central differences of the path length.
+    q = np.vstack([np.radians(SAMPLE_ANGLES), random_postures(40, seed=4)])
+    bounds = [p.active for m in GAIT10DOF18MUSC.values() for p in m.points if p.active]
+    # Frames within 1e-3 rad of a conditional point's switch: the length has a kink there.
+    near = [
+        np.abs(q[:, muscle_paths.COORDINATES.index(name)] - edge) < 1e-3
+        for name, low, high in bounds
+        for edge in (low, high)
+    ]
+    q = q[~np.any(near, axis=0)]
+    arms = path_moment_arms(package_angles(q), ONES)
+    for m, path in enumerate(GAIT10DOF18MUSC.values()):
+        for i in range(q.shape[0]):
+            points = _points_and_their_motion(path, q[i])
+            expected = np.zeros(3)
+            for (start, moves), (end, moves_end) in itertools.pairwise(points):
+                along = (end - start) / np.linalg.norm(end - start)
+                expected -= (moves_end - moves) @ along
+            # Central differences of ±1e-6 rad of lengths of 0.1-0.5 m: round-off ~ 1e-16 L /
+            # h ~ 1e-10 m (truncation ~ h² L''' is below it, also across the splines' knots).
+            assert_allclose(arms[i, :, m], expected, atol=1e-9, err_msg=f"{path.name} {q[i]}")
 
 
 SIGNS = {

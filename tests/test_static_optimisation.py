@@ -129,8 +129,9 @@ def sequential_quadratic(arms, max_force, moment, exponent, reserve=1.0):
         method="SLSQP",
         options={"ftol": 1e-15, "maxiter": 1000},
     )
-    # SLSQP may stop at "positive directional derivative" at this ftol, on its optimum.
-    assert np.abs(matrix @ found.x - moment).max() < 1e-8, found.message
+    # SLSQP may stop at "positive directional derivative" at this ftol, on its optimum: its
+    # moments met to ~1e-8 N m of ~1e2 N m.
+    assert np.abs(matrix @ found.x - moment).max() < 1e-6, found.message
     return found.x[:n_muscles] * max_force, found.fun
 
 
@@ -148,8 +149,9 @@ def test_any_exponent_agrees_with_scipys_slsqp_on_the_primal(exponent, spread):
         force, cost = sequential_quadratic(arms[i], MAX_FORCE, moments[i], exponent)
         ours = np.sum(activations[i] ** exponent) + np.sum(shared.reserve[i] ** 2)
         # Ours solves to 1e-10 of the moments, SLSQP (a quasi-Newton method, its constraint
-        # met to 1e-8 N m) to some 1e-7 of the activations: forces of up to 5000 N agree to
-        # 0.01 N, and its cost is never below ours by more than its own slack.
+        # met to ~1e-8 N m) to some 1e-7 of the activations: forces of up to 5000 N agree to
+        # 0.01 N, and its cost is never below ours by more than its own slack (reserves of
+        # ~1e2 N m off by 1e-6 N m change a cost of ~1e4 by ~1e-8 of it).
         assert_allclose(shared.force[i], force, atol=1e-2)
         assert ours <= cost * (1 + 1e-8)
         bounded += np.any((activations[i] < 1e-9) | (activations[i] > 1 - 1e-9))

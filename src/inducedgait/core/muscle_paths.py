@@ -51,8 +51,10 @@ __all__ = [
     "path_moment_arms",
 ]
 
-#: Half-width of the central difference of the path length. Units: rad.
-STEP = 1e-4
+#: Half-width of the central difference of the path length. Units: rad. Small enough not to
+#: straddle the quadriceps splines' knots at knee 0, 1.7e-4 and 3.5e-4 rad (1e-4 missed the
+#: vasti's arm there by 2e-5 m), large enough for round-off of ~1e-10 m.
+STEP = 1e-6
 #: The model's total mass (sum of its 12 bodies in the .osim file). Units: kg.
 MODEL_MASS = 75.1646
 #: The bodies in chain order and the joint each turns at (its parent's joint).
