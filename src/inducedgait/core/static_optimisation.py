@@ -25,8 +25,10 @@ joints) solve per frame (Cramer's rule), and the frames already solved drop out.
 active-set method: the closed form of the equality-constrained least squares on the muscles
 off their bounds, the others clamped). The full step is taken where it raises the dual
 (Armijo, ``p = 2``) or where the dual's slope along it is still above ``-``:data:`OVERSHOOT`
-of its start; elsewhere a safeguarded Newton iteration on that slope (the residual projected
-on the step: no cancellation near the solution) finds a length where the slope lies between
+of its start. Elsewhere, for ``p = 2``, the step goes to the exact maximum along it (the dual
+is piecewise quadratic there: the kinks of its slope sorted, where muscles meet bounds); for
+another ``p`` a safeguarded Newton iteration on that slope (the residual projected on the
+step: no cancellation near the solution) finds a length where the slope lies between
 ``-``:data:`OVERSHOOT` and :data:`SLOPE_SHARE` of its start: near the line's maximum, the
 dual risen or fallen by no more than ``OVERSHOOT`` of its first-order gain.
 Where an activation is below :data:`ACTIVATION_FLOOR` its curvature ``da/ds`` is taken at the
@@ -261,6 +263,16 @@ def _search(
         short &= gain < ARMIJO * rise
     if not short.any():
         return t, found
+    if e == 1.0:
+        # p = 2: the dual along the step is piecewise quadratic, its maximum found at once.
+        index = np.flatnonzero(short)
+        t[index] = _exact_step(
+            s[:, index].T,
+            u[:, index].T,
+            weight * np.einsum("jn,jn->n", step[:, index], step[:, index]),
+            rise[index],
+        )
+        return t, None
     # Safeguarded Newton on φ' over the bracket [lo, hi] (φ'(lo) > 0 > φ'(hi)), from t = 1.
     index = np.flatnonzero(short)
     open_, ss, uu, ll, dd, mm = index, *(v[:, index] for v in (s, u, lam, step, target))
@@ -291,6 +303,58 @@ def _search(
     # on the kink.
     t[open_] = np.where(lo > 0, lo, hi)
     return t, None
+
+
+def _exact_step(
+    s: np.ndarray, u: np.ndarray, reserve_curvature: np.ndarray, slope_at_zero: np.ndarray
+) -> np.ndarray:
+    """The step length ``t`` that maximises the dual along ``λ + t d``, per frame.
+
+    ``s = Aᵀλ`` and ``u = Aᵀd`` of the muscles (n, n_muscles). Along d the dual's slope
+    ``φ'(t) = dᵀ(m − B x(λ + t d))`` decreases linearly between kinks, where a muscle enters
+    its box (the curvature ``-φ''`` grows by ``u_i²``) or leaves it (shrinks by ``u_i²``); the
+    reserves always add ``M_ref² |d|²``. Its root lies on the piece where it turns negative.
+    """
+    muscle, arm = s, u
+    with np.errstate(divide="ignore", invalid="ignore"):
+        at_zero, at_one = -muscle / arm, (1.0 - muscle) / arm
+    # Rising (u > 0) a muscle enters at the 0 bound and leaves at 1, falling the other way.
+    enters = np.where(arm > 0, at_zero, at_one)
+    leaves = np.where(arm > 0, at_one, at_zero)
+    kinks = np.concatenate([enters, leaves], axis=1)
+    change = np.concatenate([arm**2, -(arm**2)], axis=1)
+    ahead = np.isfinite(kinks) & (kinks > 0)
+    kinks, change = np.where(ahead, kinks, np.inf), np.where(ahead, change, 0.0)
+    # No kink before the Newton step's end: the full step is the exact one.
+    t = np.ones(s.shape[0])
+    bent = kinks.min(axis=1) < 1.0
+    if not bent.any():
+        return t
+    slope_at_zero, reserve_curvature = slope_at_zero[bent], reserve_curvature[bent]
+    muscle, arm, kinks, change = muscle[bent], arm[bent], kinks[bent], change[bent]
+    order = np.argsort(kinks, axis=1)
+    kinks = np.take_along_axis(kinks, order, axis=1)
+    change = np.take_along_axis(change, order, axis=1)
+    free = (muscle > 0) & (muscle < 1)
+    curvature = np.where(free, arm**2, 0.0).sum(1) + reserve_curvature
+    # Curvature on each piece [start_k, start_k+1) and φ' at its start.
+    curvatures = curvature[:, None] + np.concatenate(
+        [np.zeros((muscle.shape[0], 1)), np.cumsum(change, axis=1)], axis=1
+    )
+    starts = np.concatenate([np.zeros((muscle.shape[0], 1)), kinks], axis=1)
+    lengths = np.diff(np.where(np.isfinite(starts), starts, 0.0), axis=1)
+    lengths = np.where(np.isfinite(kinks), lengths, 0.0)
+    slopes = slope_at_zero[:, None] - np.concatenate(
+        [np.zeros((muscle.shape[0], 1)), np.cumsum(curvatures[:, :-1] * lengths, axis=1)], axis=1
+    )
+    # The last piece whose start still rises (the first always does: a Newton ascent).
+    rising = (slopes >= 0) & np.isfinite(starts)
+    piece = rising.shape[1] - 1 - np.argmax(rising[:, ::-1], axis=1)
+    pick = piece[:, None]
+    start = np.take_along_axis(starts, pick, axis=1)[:, 0]
+    bend = np.take_along_axis(curvatures, pick, axis=1)[:, 0]
+    t[bent] = start + np.take_along_axis(slopes, pick, axis=1)[:, 0] / bend
+    return t
 
 
 def _conjugate(s: np.ndarray, a: np.ndarray) -> np.ndarray:
