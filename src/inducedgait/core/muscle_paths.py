@@ -30,6 +30,15 @@ The geometry is scaled per body to the measured segments: femur by the thigh len
 model's hip-knee distance, tibia by the shank length over 0.43 m, calcaneus (and the talus to
 calcaneus offset) by the foot length over the model's ankle-mtp distance, and the pelvis by the
 femur's factor (the chain has no pelvis width).
+
+No published or OpenSim-produced table of this model's moment arms was found to check these
+against: opensim-models' ``Pipelines/Gait10dof18musc/OutputReference`` (e.g. @ 0e6c823d,
+a26e12cb) holds IK, ID, RRA and CMC results but no MuscleAnalysis ``*_MomentArm_*.sto`` or
+``*_Length.sto``, nor do opensim-core's ``Applications/CMC/test`` and
+``Applications/Analyze/test`` for this model. ``tests/test_muscle_paths.py`` checks every arm
+against an independent formulation instead: the virtual work of a unit tension along the path's
+pieces (for a piece across a pin joint, the perpendicular distance of its line from the joint
+centre).
 """
 
 from __future__ import annotations
