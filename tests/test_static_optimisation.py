@@ -207,3 +207,18 @@ def test_hard_frames_converge_for_several_exponents():
         made = np.einsum("nji,ni->nj", arms, shared.force) + shared.reserve
         assert_allclose(made, moments, rtol=0, atol=1e-9)
         assert np.all(shared.force >= 0) and np.all(shared.force <= MAX_FORCE)
+
+
+def test_a_steep_exponent_keeps_every_frame_feasible_and_finite():
+    # p = 8: a = s^(1/7) is nearly a step; its curvature near 0 spans 30 orders of magnitude.
+    # Frames that miss the tolerance (reported, `converged`) still hold forces in their box
+    # and the moments exactly (the reserves take the rest), and no step is NaN.
+    rng = np.random.default_rng(23)
+    arms = gait_arms(500, seed=23)
+    moments = rng.normal(0.0, 80.0, (500, 3))
+    shared = share_moments(arms, MAX_FORCE, moments, exponent=8.0)
+    assert np.all(np.isfinite(shared.force)) and np.all(np.isfinite(shared.reserve))
+    assert np.all(shared.force >= 0) and np.all(shared.force <= MAX_FORCE)
+    made = np.einsum("nji,ni->nj", arms, shared.force) + shared.reserve
+    assert_allclose(made, moments, rtol=0, atol=1e-9)
+    assert shared.converged.mean() > 0.95

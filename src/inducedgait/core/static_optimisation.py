@@ -66,6 +66,9 @@ OVERSHOOT = 1e-3
 ARMIJO = 1e-4
 #: The activation below which ``da/ds`` is that at the floor. Units: 1.
 ACTIVATION_FLOOR = 1e-6
+#: Added to the unit diagonal of a scaled Newton matrix singular to round-off (a Levenberg
+#: term of 1e-12 of each direction's own curvature). Units: 1.
+RIDGE = 1e-12
 
 
 @dataclass(frozen=True)
@@ -212,7 +215,7 @@ def _newton(
         # Newton direction; H = A diag(da/ds) Aᵀ + w I is positive definite.
         hessian = np.einsum("jin,in,kin->jkn", chosen, curvature, chosen)
         hessian[np.arange(hessian.shape[0]), np.arange(hessian.shape[0])] += weight
-        step = _solve(hessian, residual)
+        step = _solve(hessian, residual, scaled=e != 1.0)
         u = np.einsum("jin,jn->in", chosen, step)
         t, found = _search(s, u, x, step, m, a, residual, e, weight)
         x = x + t * step
@@ -362,27 +365,59 @@ def _conjugate(s: np.ndarray, a: np.ndarray) -> np.ndarray:
     return np.where(s < 1.0, 0.5 * s * a, s - 0.5)
 
 
-def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """``matrix⁻¹ rhs`` per frame, frames last: (k, k, n) symmetric, (k, n); Cramer to 3 × 3."""
+def _solve(matrix: np.ndarray, rhs: np.ndarray, scaled: bool = False) -> np.ndarray:
+    """``matrix⁻¹ rhs`` per frame, frames last: (k, k, n) symmetric positive definite, (k, n).
+
+    Cramer's rule to 3 × 3. ``scaled``: on the matrix scaled to a unit diagonal (``D^-1/2 H
+    D^-1/2``, entries at most 1 in size), so that curvatures of very different size (p > 2
+    near an activation of 0) do not overflow; where that matrix is singular to round-off (one
+    curvature 1e30 times the others) :data:`RIDGE` is added to its diagonal, so that it still
+    gives a step.
+    """
     k = matrix.shape[0]
     if k == 1:
         return rhs / matrix[0]
-    if k == 2:
-        a, b, d = matrix[0, 0], matrix[0, 1], matrix[1, 1]
-        return np.stack([d * rhs[0] - b * rhs[1], a * rhs[1] - b * rhs[0]]) / (a * d - b * b)
-    if k == 3:
-        h00, h01, h02, h11, h12, h22 = (
-            matrix[i, j] for i, j in ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
-        )
-        # The adjugate (cofactors) of the symmetric matrix.
+    if k > 3:
+        solved = np.linalg.solve(np.moveaxis(matrix, -1, 0), rhs.T[..., None])[..., 0]
+        return np.ascontiguousarray(solved.T)
+    pairs = ((0, 1),) if k == 2 else ((0, 1), (0, 2), (1, 2))
+    if not scaled:
+        diagonal = [matrix[i, i] for i in range(k)]
+        return _cramer(diagonal, [matrix[i, j] for i, j in pairs], rhs)[0]
+    scale = 1.0 / np.sqrt(matrix[np.arange(k), np.arange(k)])
+    off = [matrix[i, j] * scale[i] * scale[j] for i, j in pairs]
+    solved, determinant = _cramer([1.0] * k, off, rhs * scale)
+    singular = np.flatnonzero(determinant <= 1e3 * RIDGE)
+    if singular.size:
+        ridge = [1.0 + RIDGE] * k
+        solved[:, singular] = _cramer(
+            ridge, [h[singular] for h in off], (rhs * scale)[:, singular]
+        )[0]
+    return solved * scale
+
+
+def _cramer(
+    diagonal: list, off: list[np.ndarray], rhs: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Cramer's rule for a symmetric 2 × 2 or 3 × 3 matrix per frame, frames last: its diagonal
+    and off-diagonal entries ((0, 1) or (0, 1), (0, 2), (1, 2)); the solution and determinant."""
+    if len(off) == 1:
+        (a, d), (b,) = diagonal, off
+        determinant = a * d - b * b
+        solved = np.stack([d * rhs[0] - b * rhs[1], a * rhs[1] - b * rhs[0]])
+    else:
+        (h00, h11, h22), (h01, h02, h12) = diagonal, off
+        # The adjugate (cofactors).
         c00, c01, c02 = h11 * h22 - h12 * h12, h02 * h12 - h01 * h22, h01 * h12 - h02 * h11
         c11, c12, c22 = h00 * h22 - h02 * h02, h01 * h02 - h00 * h12, h00 * h11 - h01 * h01
         b0, b1, b2 = rhs
-        adjugate = [
-            c00 * b0 + c01 * b1 + c02 * b2,
-            c01 * b0 + c11 * b1 + c12 * b2,
-            c02 * b0 + c12 * b1 + c22 * b2,
-        ]
-        return np.stack(adjugate) / (h00 * c00 + h01 * c01 + h02 * c02)
-    solved = np.linalg.solve(np.moveaxis(matrix, -1, 0), rhs.T[..., None])[..., 0]
-    return np.ascontiguousarray(solved.T)
+        solved = np.stack(
+            [
+                c00 * b0 + c01 * b1 + c02 * b2,
+                c01 * b0 + c11 * b1 + c12 * b2,
+                c02 * b0 + c12 * b1 + c22 * b2,
+            ]
+        )
+        determinant = h00 * c00 + h01 * c01 + h02 * c02
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return solved / determinant, determinant
