@@ -30,6 +30,15 @@ The geometry is scaled per body to the measured segments: femur by the thigh len
 model's hip-knee distance, tibia by the shank length over 0.43 m, calcaneus (and the talus to
 calcaneus offset) by the foot length over the model's ankle-mtp distance, and the pelvis by the
 femur's factor (the chain has no pelvis width).
+
+No published or OpenSim-produced table of this model's moment arms was found to check these
+against: opensim-models' ``Pipelines/Gait10dof18musc/OutputReference`` (e.g. @ 0e6c823d,
+a26e12cb) holds IK, ID, RRA and CMC results but no MuscleAnalysis ``*_MomentArm_*.sto`` or
+``*_Length.sto``, nor do opensim-core's ``Applications/CMC/test`` and
+``Applications/Analyze/test`` for this model. ``tests/test_muscle_paths.py`` checks every arm
+against an independent formulation instead: the virtual work of a unit tension along the path's
+pieces (for a piece across a pin joint, the perpendicular distance of its line from the joint
+centre).
 """
 
 from __future__ import annotations
@@ -51,8 +60,10 @@ __all__ = [
     "path_moment_arms",
 ]
 
-#: Half-width of the central difference of the path length. Units: rad.
-STEP = 1e-4
+#: Half-width of the central difference of the path length. Units: rad. Small enough not to
+#: straddle the quadriceps splines' knots at knee 0, 1.7e-4 and 3.5e-4 rad (1e-4 missed the
+#: vasti's arm there by 2e-5 m), large enough for round-off of ~1e-10 m.
+STEP = 1e-6
 #: The model's total mass (sum of its 12 bodies in the .osim file). Units: kg.
 MODEL_MASS = 75.1646
 #: The bodies in chain order and the joint each turns at (its parent's joint).
