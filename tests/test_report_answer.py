@@ -70,7 +70,7 @@ def test_every_number_of_the_answer_is_one_of_the_tables(walk, tmp_path):
     assert [v for v in values if v not in known] == []
     # the demo walk's two misses, as validate finds them: the ankle's power, 27.6 W
     assert page.count("power check: misses by") == 2
-    assert "accelerates the HAT forward in" in page
+    assert "brakes the HAT in" in page and "accelerates it forward" in page
 
 
 def test_both_legs_side_by_side_left_red_right_blue(walk, tmp_path):
@@ -149,3 +149,80 @@ def test_with_bands_the_answer_gives_the_peaks_band_from_the_tables(tmp_path):
     page = write_report(result, tmp_path).read_text(encoding="utf-8")
     answer = page[page.index('<section id="answer">') :]
     assert "(90 % band" in answer[: answer.index("</section>")]
+
+
+RUN = re.compile(
+    r'<span class="run" data-component="(\w)" data-start="([^"]+)" data-end="([^"]+)" '
+    r'data-at="([^"]+)">(.*?)</span>(?=, and |; |\.</li>)'
+)
+
+
+def answer_runs(page: str) -> list[tuple[str, str, float, float, float, str]]:
+    """(source, component, start, end, peak time, text) of every run the answer names."""
+    part = page[page.index('<section id="answer">') :]
+    part = part[: part.index("</section>")]
+    found = []
+    for source, item in re.findall(r'<li data-source="([^"]+)">(.*?)</li>', part, re.S):
+        for component, start, end, at, text in RUN.findall(item + "</li>"):
+            found.append((source, component, float(start), float(end), float(at), text))
+    return found
+
+
+def test_each_source_says_its_largest_effect_first_with_its_run_and_peak(walk, tmp_path):
+    result = walk[0]
+    page = write_report(result, tmp_path).read_text(encoding="utf-8")
+    runs = answer_runs(page)
+    table = tables(result)["induced_accelerations.csv"]
+    hat = table[table["segment"] == "hat"]
+    readings = source_readings(result)
+    stance = readings[readings["stance"] == 1]
+    assert {source for source, *_ in runs} >= {"soleus", "gastrocnemius", "gravity"}
+    seen = {}
+    for source, component, start, end, at, text in runs:
+        own = hat[(hat["source"] == source)].set_index("time")["a" + component]
+        row = stance[stance["source"] == source].iloc[0]
+        own = own[(own.index >= row.start) & (own.index <= row.end)]
+        # the peak is the table's largest of that sign in the stance, and inside the run
+        peak = own[at]
+        same = own[np.sign(own) == np.sign(peak)]
+        assert peak == (same.max() if peak > 0 else same.min())
+        assert start <= at <= end
+        # the run holds the sign throughout and stops where it changes or the stance ends
+        inside = own[(own.index >= start) & (own.index <= end)]
+        assert (np.sign(inside) == np.sign(peak)).all()
+        before, after = own[own.index < start], own[own.index > end]
+        assert before.empty or np.sign(before.iloc[-1]) != np.sign(peak)
+        assert after.empty or np.sign(after.iloc[0]) != np.sign(peak)
+        # the words say the direction; one frame is "at", never "12–12 %"
+        words = {
+            ("x", True): "forward",
+            ("x", False): "brakes",
+            ("y", True): "supports",
+            ("y", False): "pulls it down",
+        }
+        assert words[(component, peak > 0)] in text
+        if start == end:
+            assert " in " not in text.split(",")[0], text
+        assert re.search(r"\b(\d+)–\1 %", text) is None
+        seen.setdefault((source, component), []).append(abs(peak))
+    # the largest effect of each component comes first
+    for peaks in seen.values():
+        assert peaks == sorted(peaks, reverse=True)
+    # both directions where the source has both: the demo's gastrocnemius brakes the HAT
+    # more than it pushes it forward, and the answer says so first
+    gastrocnemius = [r for r in runs if r[0] == "gastrocnemius" and r[1] == "x"]
+    row = stance[stance["source"] == "gastrocnemius"].iloc[0]
+    if row.peak_forward > 0 and row.peak_backward < 0:
+        assert len(gastrocnemius) == 2
+    first = "brakes" if -row.peak_backward > row.peak_forward else "forward"
+    assert first in gastrocnemius[0][5]
+    # the forward run is the one source_readings gives
+    soleus = [r for r in runs if r[0] == "soleus" and "forward" in r[5]][0]
+    assert (soleus[2], soleus[3]) == (
+        row_of(stance, "soleus").forward_start,
+        row_of(stance, "soleus").forward_end,
+    )
+
+
+def row_of(readings, source):
+    return readings[readings["source"] == source].iloc[0]

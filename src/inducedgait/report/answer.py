@@ -24,7 +24,7 @@ from ..plots.style import SIDE_COLORS, source_label
 from ..results.validation import LIMITS, WINDOWS
 from .summary import readable
 
-__all__ = ["answer_section", "leg_name"]
+__all__ = ["answer_section", "leg_name", "sign_run"]
 
 #: The check names in plain words.
 _CHECK_WORDS = {"grf_x": "horizontal ground force", "grf_y": "vertical ground force"}
@@ -68,48 +68,119 @@ def _when(t: float, row: pd.Series) -> str:
 
 
 def _span(a: float, b: float, row: pd.Series) -> str:
-    if math.isfinite(row.cycle_start):
-        return f"{_when(a, row)[:-2]}–{_when(b, row)} of the cycle"
-    return f"{a:.2f}–{b:.2f} s"
+    """A run of frames as % of the cycle (or s); one frame, or one rounded value, "at …"."""
+    first, last = _when(a, row), _when(b, row)
+    if first == last:
+        return f"at {first}"
+    return f"in {first[:-2]}–{last}"
 
 
-def _reading(result: xr.Dataset, row: pd.Series, color: str) -> str:
-    """One source's reading: forward push, support, work, as one sentence."""
-    name = html.escape(source_label(result, row.source))
+def _hat_series(result: xr.Dataset, row: pd.Series, component: str) -> tuple[np.ndarray, ...]:
+    """The stance's times and the source's HAT acceleration, as in induced_accelerations.csv."""
+    time = result["time"].values
+    inside = (time >= row.start) & (time <= row.end)
+    values = (
+        result["acceleration"].sel(source=row.source, segment="hat", component=component).values
+    )
+    return time[inside], np.asarray(values)[inside]
+
+
+def sign_run(times: np.ndarray, values: np.ndarray, at: float) -> tuple[float, float]:
+    """The first and last time of the run of frames around ``at`` where the sign holds.
+
+    Parameters
+    ----------
+    times : ndarray, shape (n_frames,)
+        The frames' times. Units: s.
+    values : ndarray, shape (n_frames,)
+        A signed value per frame (NaN where not analysed, which ends a run).
+    at : float
+        One of ``times``, where ``values`` is non-zero. Units: s.
+
+    Returns
+    -------
+    tuple of float
+        The run's first and last frame's time (equal for a one-frame run). Units: s.
+
+    Examples
+    --------
+    >>> sign_run(np.arange(6.0), np.array([1.0, -1, -2, -1, 3, 2]), 2.0)
+    (1.0, 3.0)
+    """
+    k = int(np.flatnonzero(times == at)[0])
+    same = np.concatenate([[False], np.sign(values) == np.sign(values[k]), [False]])
+    begin = int(np.flatnonzero(~same[: k + 1])[-1])  # index in ``same``: the frame before
+    stop = k + 1 + int(np.flatnonzero(~same[k + 1 :])[0])
+    return float(times[begin]), float(times[stop - 2])
+
+
+#: Per component, the two directions: (peak column, its time's column, words, again).
+_DIRECTIONS = {
+    "x": (
+        ("peak_forward", "accelerates the HAT forward", "accelerates it forward"),
+        ("peak_backward", "brakes the HAT", "brakes it"),
+    ),
+    "y": (
+        ("peak_up", "supports it", "supports it"),
+        ("peak_down", "pulls it down", "pulls it down"),
+    ),
+}
+
+
+def _direction(result: xr.Dataset, row: pd.Series, component: str) -> str:
+    """One component's reading: its largest effect first, then the other direction if any.
+
+    Each direction with its run around the peak (where the sign holds) and the peak at its
+    time; the peak forward push with its band where the result has bands.
+    """
+    times, values = _hat_series(result, row, component)
+    found = []
+    for sign, (column, words, again) in zip((1.0, -1.0), _DIRECTIONS[component], strict=True):
+        peak, at = float(row[column]), float(row[f"{column}_at"])
+        if math.isfinite(peak) and sign * peak > 0:
+            found.append((abs(peak), column, words, again, peak, at))
+    found.sort(key=lambda item: -item[0])
     parts = []
-    if math.isfinite(row.forward_start):
+    for i, (_, column, words, again, peak, at) in enumerate(found):
+        start, end = sign_run(times, values, at)
         band = (
             f" (90 % band {_value(row.peak_forward_q05, 2, '')} … "
             f"{_value(row.peak_forward_q95, 2, 'm/s²')})"
-            if math.isfinite(row.peak_forward_q05)
+            if column == "peak_forward" and math.isfinite(row.peak_forward_q05)
             else ""
         )
-        parts.append(
-            f"accelerates the HAT forward in {_span(row.forward_start, row.forward_end, row)}, "
-            f"peak {_value(row.peak_forward, 2, 'm/s²')}{band} at "
-            f"{_when(row.peak_forward_at, row)}"
+        span = _span(start, end, row)
+        peak_text = f"{_value(peak, 2, 'm/s²')}{band}"
+        verb = words if i == 0 else again
+        text = (
+            f"{verb} {span}, {peak_text}"
+            if span.startswith("at ")
+            else f"{verb} {span}, peak {peak_text} at {_when(at, row)}"
         )
-    else:
         parts.append(
-            f"brakes the HAT throughout, most {_value(row.peak_backward, 2, 'm/s²')} at "
-            f"{_when(row.peak_backward_at, row)}"
+            f'<span class="run" data-component="{component}" data-start="{start!r}" '
+            f'data-end="{end!r}" data-at="{at!r}">{text}</span>'
         )
-    if row.peak_up > 0:
-        parts.append(
-            f"supports it: upward up to {_value(row.peak_up, 2, 'm/s²')} at "
-            f"{_when(row.peak_up_at, row)}"
-        )
-    else:
-        parts.append(
-            f"pulls it down throughout, most {_value(row.peak_down, 2, 'm/s²')} at "
-            f"{_when(row.peak_down_at, row)}"
-        )
+    return ", and ".join(parts)
+
+
+def _reading(result: xr.Dataset, row: pd.Series, color: str) -> str:
+    """One source's reading: forward and backward, up and down, work, as one sentence."""
+    name = html.escape(source_label(result, row.source))
+    parts = [text for text in (_direction(result, row, "x"), _direction(result, row, "y")) if text]
     if math.isfinite(row.work_hat_horizontal):
         parts.append(
             f"does {_value(row.work_hat_horizontal, 1, 'J', sign=True)} of work on the HAT's "
             f"forward motion, {_value(row.work_leg, 1, 'J', sign=True)} on the leg"
         )
-    return f'<li><b style="color:{color}">{name}</b>: ' + "; ".join(parts) + ".</li>"
+    if not parts:
+        parts.append("induces nothing in this stance")
+    source = html.escape(str(row.source))
+    return (
+        f'<li data-source="{source}"><b style="color:{color}">{name}</b>: '
+        + "; ".join(parts)
+        + ".</li>"
+    )
 
 
 def _checks(result: xr.Dataset, summary: pd.DataFrame) -> str:
@@ -190,7 +261,9 @@ def _leg_column(
     )
     intro = (
         f"<p>Stance {int(row0.stance)} of {n_stances} analysed ({row0.start:.2f}–"
-        f"{row0.end:.2f} s; {cycle}); what each source does to the HAT (head, arms, trunk):</p>"
+        f"{row0.end:.2f} s; {cycle}); what each source does to the HAT (head, arms, trunk), "
+        f"its largest effect first, each with the frames around its peak where it holds"
+        f"{' (% of the gait cycle)' if math.isfinite(row0.cycle_start) else ''}:</p>"
     )
     by_source = {row.source: row for _, row in first.iterrows()}
     items = "".join(
