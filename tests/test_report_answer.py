@@ -153,7 +153,7 @@ def test_with_bands_the_answer_gives_the_peaks_band_from_the_tables(tmp_path):
 
 RUN = re.compile(
     r'<span class="run" data-component="(\w)" data-start="([^"]+)" data-end="([^"]+)" '
-    r'data-at="([^"]+)">(.*?)</span>(?=, and |; |\.</li>)'
+    r'data-at="([^"]+)">'
 )
 
 
@@ -162,8 +162,12 @@ def answer_runs(page: str) -> list[tuple[str, str, float, float, float, str]]:
     part = page[page.index('<section id="answer">') :]
     part = part[: part.index("</section>")]
     found = []
-    for source, item in re.findall(r'<li data-source="([^"]+)">(.*?)</li>', part, re.S):
-        for component, start, end, at, text in RUN.findall(item + "</li>"):
+    for chunk in part.split(' data-source="')[1:]:
+        source = chunk[: chunk.index('"')]
+        pieces = RUN.split(chunk)[1:]  # per run: component, start, end, at, its text onwards
+        for i in range(0, len(pieces), 5):
+            component, start, end, at, text = pieces[i : i + 5]
+            text = re.sub(r"<[^>]+>", "", text.split("</li>")[0])
             found.append((source, component, float(start), float(end), float(at), text))
     return found
 
@@ -226,3 +230,23 @@ def test_each_source_says_its_largest_effect_first_with_its_run_and_peak(walk, t
 
 def row_of(readings, source):
     return readings[readings["source"] == source].iloc[0]
+
+
+def test_the_answer_reads_every_muscle_in_its_sets_order_then_gravity_then_the_moments():
+    from inducedgait.report.answer import answer_section
+
+    right, _ = walking_trials()
+    result = inducedgait.analyze(right, body_mass=WALKING_BODY_MASS, muscles="lower-limb")
+    muscles = [str(m) for m in result.muscle.values]
+    assert len(muscles) == 9
+    text = answer_section(
+        {"": result},
+        {"": source_readings(result)},
+        {"": validation_summary(result)},
+        {"": ["soleus", "gastrocnemius", "gravity"]},  # the figures' sources
+    )
+    listed = re.findall(r'<li data-source="([^"]+)">', text)
+    assert listed == [*muscles, "gravity"]
+    line = text[text.index('<li class="moments">') :]
+    line = line[: line.index("</li>")]
+    assert re.findall(r'<span data-source="([^"]+)">', line) == ["ankle", "knee", "hip"]

@@ -24,7 +24,7 @@ from ..plots.style import SIDE_COLORS, source_label
 from ..results.validation import LIMITS, WINDOWS
 from .summary import readable
 
-__all__ = ["answer_section", "leg_name", "sign_run"]
+__all__ = ["answer_section", "answer_sources", "leg_name", "sign_run"]
 
 #: The check names in plain words.
 _CHECK_WORDS = {"grf_x": "horizontal ground force", "grf_y": "vertical ground force"}
@@ -127,7 +127,7 @@ _DIRECTIONS = {
 }
 
 
-def _direction(result: xr.Dataset, row: pd.Series, component: str) -> str:
+def _direction(result: xr.Dataset, row: pd.Series, component: str, *, both: bool = True) -> str:
     """One component's reading: its largest effect first, then the other direction if any.
 
     Each direction with its run around the peak (where the sign holds) and the peak at its
@@ -140,6 +140,8 @@ def _direction(result: xr.Dataset, row: pd.Series, component: str) -> str:
         if math.isfinite(peak) and sign * peak > 0:
             found.append((abs(peak), column, words, again, peak, at))
     found.sort(key=lambda item: -item[0])
+    # the other direction where it is there: not where it reads as 0.00 m/s²
+    found = found[:1] + [item for item in found[1:] if both and round(item[0], 2) > 0]
     parts = []
     for i, (_, column, words, again, peak, at) in enumerate(found):
         start, end = sign_run(times, values, at)
@@ -181,6 +183,66 @@ def _reading(result: xr.Dataset, row: pd.Series, color: str) -> str:
         + "; ".join(parts)
         + ".</li>"
     )
+
+
+def _moments_line(result: xr.Dataset, rows: Sequence[pd.Series]) -> str:
+    """The joint moments in one line: each one's largest effect forward or back, up or down."""
+    parts = []
+    for row in rows:
+        name = html.escape(source_label(result, row.source))
+        color = _source_color(result, row.source)
+        found = [_direction(result, row, c, both=False) for c in ("x", "y")]
+        found = [text for text in found if text]
+        if found:
+            parts.append(
+                f'<span data-source="{html.escape(str(row.source))}"><b style="color:{color}">'
+                f"{name}</b> {', '.join(found)}</span>"
+            )
+    if not parts:
+        return ""
+    return (
+        '<li class="moments">Each joint moment, its largest effects (all in the tables): '
+        + "; ".join(parts)
+        + ".</li>"
+    )
+
+
+def answer_sources(result: xr.Dataset, given: Sequence[str]) -> tuple[list[str], list[str]]:
+    """The sources the answer reads in full, and the joint moments it reads in one line.
+
+    Every muscle of the analysis, in its set's order; then the figures' other sources
+    (``given``) and gravity; the joint moments not among them go to the one line.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`~inducedgait.analyze`.
+    given : sequence of str
+        The sources of the report's figures.
+
+    Returns
+    -------
+    full : list of str
+        The sources read in a sentence each.
+    moments : list of str
+        The joint moments read in one line.
+
+    Examples
+    --------
+    >>> import inducedgait
+    >>> result = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0)
+    >>> answer_sources(result, ["knee"])
+    (['soleus', 'gastrocnemius', 'knee', 'gravity'], ['ankle', 'hip'])
+    """
+    names = [str(s) for s in result.source.values]
+    muscles = (
+        [str(m) for m in result.muscle.values if str(m) in names] if "muscle" in result.dims else []
+    )
+    full = list(dict.fromkeys([*muscles, *(s for s in given if s in names and s != "gravity")]))
+    full += ["gravity"] if "gravity" in names else []
+    joints = {str(j) for j in result.joint.values} if "joint" in result else set()
+    moments = [s for s in names if s in joints and s not in full]
+    return full, moments
 
 
 def _checks(result: xr.Dataset, summary: pd.DataFrame) -> str:
@@ -266,11 +328,12 @@ def _leg_column(
         f"{' (% of the gait cycle)' if math.isfinite(row0.cycle_start) else ''}:</p>"
     )
     by_source = {row.source: row for _, row in first.iterrows()}
+    full, moments = answer_sources(result, sources)
     items = "".join(
         _reading(result, by_source[name], _source_color(result, name))
-        for name in sources
+        for name in full
         if name in by_source
-    )
+    ) + _moments_line(result, [by_source[name] for name in moments if name in by_source])
     checks = _checks(result, summary)
     return f'<div class="leg">{heading}{intro}<ul class="readings">{items}</ul>{checks}</div>'
 
@@ -309,7 +372,9 @@ def answer_section(
     summaries : mapping of str to pandas.DataFrame
         Side -> ``validation_summary`` of its analysis.
     sources : mapping of str to sequence of str
-        Side -> the sources to read (those of the figures).
+        Side -> the figures' sources; the answer reads every muscle of the analysis (in its
+        set's order), then these and gravity, and the other joint moments in one line
+        (:func:`answer_sources`).
 
     Returns
     -------
