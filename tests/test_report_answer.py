@@ -250,3 +250,34 @@ def test_the_answer_reads_every_muscle_in_its_sets_order_then_gravity_then_the_m
     line = text[text.index('<li class="moments">') :]
     line = line[: line.index("</li>")]
     assert re.findall(r'<span data-source="([^"]+)">', line) == ["ankle", "knee", "hip"]
+
+
+def test_the_passes_are_one_short_line_and_each_miss_a_line_of_its_own(walk, tmp_path):
+    result = walk[0]
+    page = write_report(result, tmp_path).read_text(encoding="utf-8")
+    answer = page[page.index('<section id="answer">') :]
+    answer = answer[: answer.index("</section>")]
+    checks = validation_summary(result)
+    judged = checks[(checks["window"] == "after 100 ms") & (checks["result"] != "not judged")]
+    passed = judged[judged["result"] == "pass"]
+    missed = judged[judged["result"] == "fail"]
+    assert len(passed) and len(missed)  # the demo walk has both
+    (line,) = re.findall(r"<li><b>pass: .*?</li>", answer)
+    assert f"<b>pass: {len(passed)} of {len(judged)}</b>" in line
+    numbers = [float(v) for v in re.findall(r'data-value="([^"]+)"', line)]
+    force = passed[passed["check"].isin(["grf_x", "grf_y"])]["max"].max()
+    power = passed[passed["check"] == "power"]["max"].max()
+    assert numbers == [force, power]  # the largest of each kind, nothing else
+    assert 'href="#validation"' in line and 'id="validation"' in page
+    misses = re.findall(r"<li><b>(?:force|power) check: misses by.*?</li>", answer)
+    assert len(misses) == len(missed)
+    for row, text in zip(missed.itertuples(), misses, strict=True):
+        values = [float(v) for v in re.findall(r'data-value="([^"]+)"', text)]
+        assert values == [row.max - LIMITS[row.check].value, row.max]
+        assert f"at {row.max_at:.3f} s" in text and LIMITS[row.check].text in html_text(text)
+
+
+def html_text(text: str) -> str:
+    import html
+
+    return html.unescape(re.sub(r"<[^>]+>", "", text))

@@ -245,6 +245,31 @@ def answer_sources(result: xr.Dataset, given: Sequence[str]) -> tuple[list[str],
     return full, moments
 
 
+def _passes(result: xr.Dataset, passed: list, n_judged: int, stances: bool) -> str:
+    """The passes in one line: how many, and the largest force and power difference of them."""
+    largest = []
+    for kind, checks in (("force", ("grf_x", "grf_y")), ("power", ("power",))):
+        rows = [row for row in passed if row.check in checks]
+        if not rows:
+            continue
+        row = max(rows, key=lambda r: r.max)
+        what = (
+            html.escape(source_label(result, row.source))
+            if row.check == "power"
+            else _CHECK_WORDS.get(row.check, row.check)
+        )
+        where = f", stance {row.stance}" if stances else ""
+        largest.append(
+            f"largest {kind} difference {_value(row.max, 1, row.unit)} ({what}{where}; limit "
+            f"{html.escape(LIMITS[row.check].text)})"
+        )
+    return (
+        f"<li><b>pass: {len(passed)} of {n_judged}</b> (judged by the largest difference "
+        f"after the first 100 ms of each stance): {', '.join(largest)}; each one in "
+        '<a href="#validation">the checks table</a>.</li>'
+    )
+
+
 def _checks(result: xr.Dataset, summary: pd.DataFrame) -> str:
     """The paper's checks in words: passes in one line, each miss with its size and meaning."""
     judged = summary[(summary["window"] == WINDOWS[1]) & (summary["result"] != "not judged")]
@@ -263,8 +288,7 @@ def _checks(result: xr.Dataset, summary: pd.DataFrame) -> str:
         stance = f"stance {row.stance}" if judged["stance"].nunique() > 1 else ""
         limit = LIMITS[row.check]
         if row.result == "pass":
-            where = f" ({stance})" if stance else ""
-            passed.append(f"{what} {_value(row.max, 1, row.unit)}{where}")
+            passed.append(row)
             continue
         kind = "power" if row.check == "power" else "force"
         kinds.add(kind)
@@ -281,12 +305,7 @@ def _checks(result: xr.Dataset, summary: pd.DataFrame) -> str:
         "force": "A force miss: the model's ground reaction is that far off the measured one "
         "there, and every source's share of it with it.",
     }
-    lines = []
-    if passed:
-        lines.append(
-            f"<li><b>pass</b> ({len(passed)} of {len(judged)}, largest difference after the "
-            "first 100 ms of each stance): " + "; ".join(passed) + ".</li>"
-        )
+    lines = [_passes(result, passed, len(judged), judged["stance"].nunique() > 1)] if passed else []
     lines += missed
     status = "fail" if missed else "pass"
     after = " ".join(meaning[kind] for kind in ("force", "power") if kind in kinds)
