@@ -281,3 +281,53 @@ def html_text(text: str) -> str:
     import html
 
     return html.unescape(re.sub(r"<[^>]+>", "", text))
+
+
+@pytest.fixture(scope="module")
+def one_leg():
+    right, _ = walking_trials()
+    return inducedgait.analyze(right, body_mass=WALKING_BODY_MASS, muscles=None, cutoff=None)
+
+
+def checks_words(result, other=None):
+    from inducedgait.report.answer import answer_section
+
+    legs = {"right": result} | ({"left": other} if other is not None else {})
+    text = answer_section(
+        legs,
+        {side: source_readings(r) for side, r in legs.items()},
+        {side: validation_summary(r) for side, r in legs.items()},
+        {side: ["gravity"] for side in legs},
+    )
+    part = text[text.index('<div class="checks-words') :]
+    return html_text(part[: part.index("</div>")])
+
+
+def test_a_force_miss_without_the_other_leg_names_the_cause_and_the_fix(one_leg, walk):
+    from inducedgait.report.answer import has_other_leg
+
+    checks = validation_summary(one_leg)
+    missed = checks[
+        (checks["window"] == "after 100 ms")
+        & (checks["result"] == "fail")
+        & checks["check"].isin(["grf_x", "grf_y"])
+    ]
+    assert not missed.empty  # the demo's walk without its other leg misses the force check
+    assert not has_other_leg(one_leg) and has_other_leg(walk[0])
+    words = checks_words(one_leg)
+    assert "Likely cause here: no other leg was given" in words
+    for fix in ("--contralateral OTHER.csv", "other-side", "half-cycle"):
+        assert fix in words
+    for row in missed.itertuples():  # where in its stance each miss lies
+        share = 100.0 * (row.max_at - row.start) / (row.end - row.start)
+        assert f"{row.max_at:.3f} s, {share:.0f} % into stance {row.stance}" in words
+    # with the other leg's analysis at hand, where its foot is at each miss's time
+    left = walk[1]
+    words = checks_words(one_leg, left)
+    for t in missed["max_at"]:
+        i = int(np.argmin(np.abs(left.time.values - t)))
+        state = "in swing" if left.contact_state.values[i] == "swing" else "on the ground too"
+        assert f"at {t:.3f} s the left foot is {state}" in words
+    # the other leg given (here: said so), the same miss is not blamed on it
+    words = checks_words(one_leg.assign_attrs(model_kind="bilateral"))
+    assert "force check: misses by" in words and "Likely cause" not in words

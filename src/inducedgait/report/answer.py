@@ -24,7 +24,7 @@ from ..plots.style import SIDE_COLORS, source_label
 from ..results.validation import LIMITS, WINDOWS
 from .summary import readable
 
-__all__ = ["answer_section", "answer_sources", "leg_name", "sign_run"]
+__all__ = ["answer_section", "answer_sources", "has_other_leg", "leg_name", "sign_run"]
 
 #: The check names in plain words.
 _CHECK_WORDS = {"grf_x": "horizontal ground force", "grf_y": "vertical ground force"}
@@ -270,7 +270,83 @@ def _passes(result: xr.Dataset, passed: list, n_judged: int, stances: bool) -> s
     )
 
 
-def _checks(result: xr.Dataset, summary: pd.DataFrame) -> str:
+#: How to give the other leg, for a one-leg analysis whose force check misses.
+_CONTRALATERAL_FIX = (
+    "give the other leg: --contralateral OTHER.csv (its trial table, the same frames), "
+    "--contralateral other-side (the other leg of the same C3D or TRC file) or "
+    "--contralateral half-cycle (this leg's own load, half a gait cycle later)"
+)
+
+
+def has_other_leg(result: xr.Dataset) -> bool:
+    """Whether the analysis carries the other leg's load on the HAT.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`~inducedgait.analyze`.
+
+    Returns
+    -------
+    bool
+        True with a ``contralateral`` source or the bilateral model.
+
+    Examples
+    --------
+    >>> import inducedgait
+    >>> has_other_leg(inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0))
+    False
+    """
+    return "contralateral" in result.source.values or (
+        result.attrs.get("model_kind") == "bilateral"
+    )
+
+
+def _other_foot(other: xr.Dataset | None, side: str, times: Sequence[float]) -> str:
+    """Where the other foot is at the misses' times, where the other leg's analysis says."""
+    if other is None or "contact_state" not in other:
+        return ""
+    time = other["time"].values
+    states = other["contact_state"].values
+    foot = f"the {side} foot" if side else "the other foot"
+    said = []
+    for t in times:
+        i = int(np.argmin(np.abs(time - t)))
+        where = "in swing" if str(states[i]) == "swing" else "on the ground too"
+        said.append(f"at {t:.3f} s {foot} is {where}")
+    return " (" + "; ".join(said) + ")"
+
+
+def _force_cause(
+    result: xr.Dataset, missed: pd.DataFrame, other: xr.Dataset | None, other_side: str
+) -> str:
+    """The likely cause and the fix of force misses where no other leg loads the HAT."""
+    if has_other_leg(result) or missed.empty:
+        return ""
+    shares = []
+    for row in missed.itertuples():
+        share = 100.0 * (row.max_at - row.start) / (row.end - row.start)
+        shares.append(f"{row.max_at:.3f} s, {share:.0f} % into stance {row.stance}")
+    where = _other_foot(other, other_side, list(missed["max_at"]))
+    if not where:
+        where = (
+            f" (the largest at {'; '.join(shares)}; in walking both feet are on the ground "
+            "in about the first and the last sixth of a stance)"
+        )
+    return (
+        " <b>Likely cause here:</b> no other leg was given (the one-leg model without "
+        "--contralateral), so the HAT carries this leg's load alone and lacks the other "
+        "leg's: its share of the body's weight while both feet are on the ground, its hip "
+        f"force while it swings{where}. To fix it, {html.escape(_CONTRALATERAL_FIX)}."
+    )
+
+
+def _checks(
+    result: xr.Dataset,
+    summary: pd.DataFrame,
+    other: xr.Dataset | None = None,
+    other_side: str = "",
+) -> str:
     """The paper's checks in words: passes in one line, each miss with its size and meaning."""
     judged = summary[(summary["window"] == WINDOWS[1]) & (summary["result"] != "not judged")]
     if judged.empty:
@@ -308,6 +384,8 @@ def _checks(result: xr.Dataset, summary: pd.DataFrame) -> str:
     lines = [_passes(result, passed, len(judged), judged["stance"].nunique() > 1)] if passed else []
     lines += missed
     status = "fail" if missed else "pass"
+    force_missed = judged[(judged["result"] == "fail") & (judged["check"] != "power")]
+    meaning["force"] += _force_cause(result, force_missed, other, other_side)
     after = " ".join(meaning[kind] for kind in ("force", "power") if kind in kinds)
     return (
         f'<div class="checks-words {status}"><p><b>The paper\'s checks</b> (does the model '
@@ -322,14 +400,16 @@ def _leg_column(
     readings: pd.DataFrame,
     summary: pd.DataFrame,
     sources: Sequence[str],
+    other: tuple[str, xr.Dataset] | None = None,
 ) -> str:
     color = SIDE_COLORS.get(side, "#222222")
+    checks = _checks(result, summary, other[1], other[0]) if other else _checks(result, summary)
     heading = f'<h3 style="color:{color}">{html.escape(leg_name(side).capitalize())}</h3>'
     if readings.empty:
         return (
             f'<div class="leg">{heading}<p>No complete stance is analysed (a stance needs a '
             "plate that measures this foot alone in every frame; see the notes): nothing to "
-            f"read.</p>{_checks(result, summary)}</div>"
+            f"read.</p>{checks}</div>"
         )
     first = readings[readings["stance"] == _stance_to_read(result, readings)]
     n_stances = readings["stance"].nunique()
@@ -353,7 +433,6 @@ def _leg_column(
         for name in full
         if name in by_source
     ) + _moments_line(result, [by_source[name] for name in moments if name in by_source])
-    checks = _checks(result, summary)
     return f'<div class="leg">{heading}{intro}<ul class="readings">{items}</ul>{checks}</div>'
 
 
@@ -434,7 +513,14 @@ def answer_section(
         f"stances analysed: {stances}.</p>"
     )
     columns = "".join(
-        _leg_column(side, legs[side], readings[side], summaries[side], sources[side])
+        _leg_column(
+            side,
+            legs[side],
+            readings[side],
+            summaries[side],
+            sources[side],
+            next(((s, legs[s]) for s in legs if s != side), None),
+        )
         for side in legs
     )
     return (
