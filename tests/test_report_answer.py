@@ -331,3 +331,46 @@ def test_a_force_miss_without_the_other_leg_names_the_cause_and_the_fix(one_leg,
     # the other leg given (here: said so), the same miss is not blamed on it
     words = checks_words(one_leg.assign_attrs(model_kind="bilateral"))
     assert "force check: misses by" in words and "Likely cause" not in words
+
+
+def test_warnings_that_scale_every_number_are_on_the_first_screen_one_line_each(one_leg):
+    from inducedgait.report.answer import answer_section
+
+    notes = [
+        "points in mm (POINT:UNITS): converted to m",
+        "warning: the file's body mass, 66.5 kg, is +21% off what the plates weigh, "
+        "54.9 ± 6.2 kg (weighed on the trial's plates (4.18–4.65 s)): the wrong subject's mass?",
+        "body mass not given (no --model, --body-mass, nor one in the file): estimated from "
+        "the trial's own plates, 54.9 ± 6.2 kg; Winter's table scaled to 54.9 kg",
+        "right leg from the lab's joint centres and markers (shoulder ← no shoulder marker: "
+        "0.520 m up the pelvis' vertical axis from the hip (HAT length 0.288 of a body height "
+        "estimated from the leg, Winter 2009))",
+    ]
+    result = one_leg.assign_attrs(notes=notes)
+    text = answer_section(
+        {"right": result, "left": result},
+        {side: source_readings(result) for side in ("right", "left")},
+        {side: validation_summary(result) for side in ("right", "left")},
+        {side: ["gravity"] for side in ("right", "left")},
+    )
+    box = text[text.index('<div class="warnings">') : text.index('<div class="legs')]
+    lines = [html_text(line) for line in re.findall(r"<li>(.*?)</li>", box)]
+    assert lines[:3] == [
+        "right leg: the file's body mass, 66.5 kg, is +21% off what the plates weigh, "
+        "54.9 ± 6.2 kg: the wrong subject's mass? (data notes)",
+        "right leg: body mass not given: estimated from the trial's own plates, 54.9 ± 6.2 kg; "
+        "Winter's table scaled to 54.9 kg (data notes)",
+        "right leg: the HAT is estimated (no shoulder marker): the shoulder put 0.520 m up "
+        "the pelvis' vertical axis from the hip, the trunk taken to move with the pelvis "
+        "(data notes)",
+    ]
+    assert len(lines) == 6 and lines[3].startswith("left leg: ")
+    assert 'href="#notes-right"' in box and 'href="#notes-left"' in box
+    # a result with no such note has no box
+    plain = one_leg.assign_attrs(notes=notes[:1])
+    assert '<div class="warnings">' not in answer_section(
+        {"": plain},
+        {"": source_readings(plain)},
+        {"": validation_summary(plain)},
+        {"": ["gravity"]},
+    )

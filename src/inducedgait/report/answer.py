@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import html
 import math
+import re
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -24,7 +25,14 @@ from ..plots.style import SIDE_COLORS, source_label
 from ..results.validation import LIMITS, WINDOWS
 from .summary import readable
 
-__all__ = ["answer_section", "answer_sources", "has_other_leg", "leg_name", "sign_run"]
+__all__ = [
+    "answer_section",
+    "answer_sources",
+    "has_other_leg",
+    "leg_name",
+    "scaling_warnings",
+    "sign_run",
+]
 
 #: The check names in plain words.
 _CHECK_WORDS = {"grf_x": "horizontal ground force", "grf_y": "vertical ground force"}
@@ -453,6 +461,71 @@ def _source_color(result: xr.Dataset, name: str) -> str:
     return source_colors(result.source.values)[name]
 
 
+def scaling_warnings(result: xr.Dataset) -> list[str]:
+    """The notes that scale every number of the answer, one short line each.
+
+    A warning (``warning: …``: the body mass off what the plates weigh, and the like), an
+    estimate the whole model rests on (the body mass weighed on the plates, the HAT along
+    the pelvis' axis where the file has no shoulder marker, the other leg's load), each
+    without its parenthesised details, which stay in the data notes.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`~inducedgait.analyze`; its ``notes``.
+
+    Returns
+    -------
+    list of str
+        One line per such note, in the notes' order, plain text.
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> scaling_warnings(xr.Dataset(attrs={"notes": [
+    ...     "points in mm: converted to m",
+    ...     "warning: body mass 66.5 kg, +21% off the plates' 54.9 kg (on (its) plates)?"]}))
+    ["body mass 66.5 kg, +21% off the plates' 54.9 kg?"]
+    """
+    lines = []
+    for note in result.attrs.get("notes", []):
+        text = readable(str(note))
+        if "no shoulder marker" in text:
+            found = re.search(r"no shoulder marker: ([^(;]+?) \(", text)
+            where = found.group(1) if found else "along the pelvis' vertical axis from the hip"
+            lines.append(
+                f"the HAT is estimated (no shoulder marker): the shoulder put {where}, the "
+                "trunk taken to move with the pelvis"
+            )
+        elif text.startswith("warning: ") or "estimated" in text:
+            short = text.removeprefix("warning: ")
+            while True:  # the parenthesised details, innermost first
+                shorter = re.sub(r" ?\([^()]*\)", "", short)
+                if shorter == short:
+                    break
+                short = shorter
+            lines.append(short.strip())
+    return list(dict.fromkeys(lines))
+
+
+def _warnings_html(legs: Mapping[str, xr.Dataset]) -> str:
+    """The answer's warnings, one line each, with the leg where the report has two."""
+    lines = []
+    for side, result in legs.items():
+        key = f"-{side}" if len(legs) > 1 and side else ""
+        who = f"{leg_name(side)}: " if len(legs) > 1 and side else ""
+        lines += [
+            f'<li>{html.escape(who + line)} (<a href="#notes{key}">data notes</a>)</li>'
+            for line in scaling_warnings(result)
+        ]
+    if not lines:
+        return ""
+    return (
+        '<div class="warnings"><p><b>Read every number below with these in mind</b> (they '
+        f"scale the whole model):</p><ul>{''.join(lines)}</ul></div>"
+    )
+
+
 def answer_section(
     legs: Mapping[str, xr.Dataset],
     readings: Mapping[str, pd.DataFrame],
@@ -524,7 +597,7 @@ def answer_section(
         for side in legs
     )
     return (
-        f'<section id="answer"><h2>The answer</h2>{meta}'
+        f'<section id="answer"><h2>The answer</h2>{meta}{_warnings_html(legs)}'
         f'<div class="legs n{len(legs)}">{columns}</div>'
         '<p class="how">Positive work adds energy to that motion, negative takes it away. '
         "Every number here is one of the tables (induced_accelerations.csv, work.csv, "
