@@ -221,7 +221,7 @@ def test_each_source_says_its_largest_effect_first_with_its_run_and_peak(walk, t
     first = "brakes" if -row.peak_backward > row.peak_forward else "forward"
     assert first in gastrocnemius[0][5]
     # the forward run is the one source_readings gives
-    soleus = [r for r in runs if r[0] == "soleus" and "forward" in r[5]][0]
+    soleus = next(r for r in runs if r[0] == "soleus" and "forward" in r[5])
     assert (soleus[2], soleus[3]) == (
         row_of(stance, "soleus").forward_start,
         row_of(stance, "soleus").forward_end,
@@ -374,3 +374,16 @@ def test_warnings_that_scale_every_number_are_on_the_first_screen_one_line_each(
         {"": validation_summary(plain)},
         {"": ["gravity"]},
     )
+
+
+def test_the_answer_names_only_tables_the_command_writes(tmp_path, capsys):
+    assert main(["demo", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    page = (tmp_path / "report.html").read_text(encoding="utf-8")
+    how = html_text(re.search(r'<p class="how">(.*?)</p>', page).group(1))
+    written = how[how.index("analyze writes (") :].split(")")[0]
+    named = re.findall(r"[\w]+\.csv", written)
+    assert named and all((tmp_path / name).exists() for name in named), (named, how)
+    # the checks' numbers: the table on the page, and the file of the command that writes it
+    assert "validate writes it as validation_summary.csv" in how
+    assert not (tmp_path / "validation_summary.csv").exists()

@@ -585,6 +585,7 @@ def answer_section(
         f'<p class="meta">Trial <b>{trial}</b> · subject: {subject} · analysed: {which} · '
         f"stances analysed: {stances}.</p>"
     )
+    where = "; each leg's in right/ and left/" if len(named) > 1 else ""
     columns = "".join(
         _leg_column(
             side,
@@ -600,6 +601,8 @@ def answer_section(
         f'<section id="answer"><h2>The answer</h2>{meta}{_warnings_html(legs)}'
         f'<div class="legs n{len(legs)}">{columns}</div>'
         '<p class="how">Positive work adds energy to that motion, negative takes it away. '
-        "Every number here is one of the tables (induced_accelerations.csv, work.csv, "
-        "validation_summary.csv) and of the figures below.</p></section>"
+        "Every number here is one of the tables that inducedgait analyze writes "
+        f"(induced_accelerations.csv, work.csv{where}) or of "
+        '<a href="#validation">the checks table</a> below (inducedgait validate writes it as '
+        "validation_summary.csv), and of the figures below.</p></section>"
     )
