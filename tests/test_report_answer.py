@@ -387,3 +387,37 @@ def test_the_answer_names_only_tables_the_command_writes(tmp_path, capsys):
     # the checks' numbers: the table on the page, and the file of the command that writes it
     assert "validate writes it as validation_summary.csv" in how
     assert not (tmp_path / "validation_summary.csv").exists()
+
+
+def test_a_stance_cut_by_unmeasured_frames_is_no_complete_stance_and_says_why(one_leg):
+    from inducedgait.report.summary import summary_section
+    from inducedgait.results.stances import stance_frames
+
+    time = one_leg.time.values
+    contact = one_leg.contact.values.astype(bool)
+    starts = np.flatnonzero(np.diff(contact.astype(int)) == 1) + 1
+    ends = np.flatnonzero(np.diff(contact.astype(int)) == -1) + 1
+    # every stance cut at its end: the foot runs off the plate's edge (unmeasured), as the
+    # pig-flatfoot left foot does
+    analysed = one_leg["analysed"].values.copy()
+    states = one_leg["contact_state"].values.copy()
+    cuts = []
+    for end in ends:
+        analysed[end - 3 : end + 2] = False
+        states[end - 3 : end + 2] = "unmeasured"
+        cuts.append((end - 3, end + 1))
+    contact = contact.copy()
+    for end in ends:
+        contact[end - 3 : end + 2] = False
+    cut = one_leg.assign(
+        analysed=("time", analysed),
+        contact_state=("time", states),
+        contact=("time", contact),
+    )
+    assert stance_frames(cut) == [] and contact.any()
+    section = html_text(summary_section(cut))
+    assert "the foot never touches the ground" not in section
+    assert "no complete stance: ground contact" in section
+    for start, (a, b) in zip(starts, cuts, strict=True):
+        assert f"ground contact {time[start]:.3f}–{time[a - 1]:.3f} s is cut" in section
+        assert f"{time[a]:.3f}–{time[b]:.3f} s: this foot on the ground where no plate" in section

@@ -83,13 +83,58 @@ def _belt(result: xr.Dataset, settings: dict[str, str]) -> str:
     return "0 m/s: over ground, powers in the lab frame"
 
 
+#: Why a frame is not analysed, by its contact state.
+_NOT_ANALYSED = {
+    "unmeasured": "this foot on the ground where no plate measures it alone (off a plate's "
+    "edge, or beside the plates)",
+    "shared": "this foot on a plate that the other foot shares",
+}
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """``(first, last + 1)`` of each run of True."""
+    edges = np.diff(np.concatenate([[0], mask.astype(int), [0]]))
+    return list(zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True))
+
+
+def _cut_by(result: xr.Dataset, first: int, stop: int) -> str:
+    """The frames not analysed in and beside a run of ground contact, and why."""
+    time = result.time.values
+    analysed = np.asarray(result["analysed"].values, dtype=bool)
+    states = (
+        np.asarray(result["contact_state"].values).astype(str)
+        if "contact_state" in result
+        else np.full(time.size, "")
+    )
+    touching = np.zeros(time.size, dtype=bool)
+    touching[max(first - 1, 0) : min(stop + 1, time.size)] = True
+    other = "not analysed for another reason, see the data notes (the other leg unmeasured there?)"
+    reasons = np.array([_NOT_ANALYSED.get(state, other) for state in states])
+    said = []
+    for why in dict.fromkeys(reasons[~analysed & touching]):
+        for a, b in _runs(~analysed & (reasons == why)):
+            if touching[a:b].any():
+                said.append((a, f"{time[a]:.3f}–{time[b - 1]:.3f} s: {why}"))
+    return "; ".join(text for _, text in sorted(said))
+
+
 def _stances_text(result: xr.Dataset) -> str:
     time = result.time.values
     runs = stance_frames(result)
+    contact = np.asarray(result.contact.values, dtype=bool)
+    cut = [run for run in _runs(contact) if tuple(map(int, run)) not in runs]
+    cut_text = "; ".join(
+        f"ground contact {time[a]:.3f}–{time[b - 1]:.3f} s is cut by frames not analysed, "
+        f"{_cut_by(result, a, b)}"
+        for a, b in cut
+        if "analysed" in result
+    )
     if not runs:
-        return "none: the foot never touches the ground"
+        if not cut_text:
+            return "none: the foot never touches the ground"
+        return f"no complete stance: {cut_text}"
     spans = ", ".join(f"{time[a]:.3f}–{time[b - 1]:.3f} s" for a, b in runs)
-    return f"{len(runs)}: {spans}"
+    return f"{len(runs)}: {spans}" + (f"; not complete: {cut_text}" if cut_text else "")
 
 
 def _cycles_text(result: xr.Dataset) -> str:
