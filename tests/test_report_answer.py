@@ -17,6 +17,8 @@ from inducedgait.results.tables import tables
 from inducedgait.results.validation import LIMITS, validation_summary
 from inducedgait.synthetic.walking import WALKING_BODY_MASS, walking_trials
 
+from .test_report import browser, walk_report  # noqa: F401 (fixtures)
+
 PIG = Path(__file__).resolve().parents[2] / "shared" / "data" / "pig-flatfoot" / "walk.c3d"
 
 
@@ -207,7 +209,7 @@ def test_each_source_says_its_largest_effect_first_with_its_run_and_peak(walk, t
         assert words[(component, peak > 0)] in text
         if start == end:
             assert " in " not in text.split(",")[0], text
-        assert re.search(r"\b(\d+)–\1 %", text) is None
+        assert re.search(r"\b(\d+)–\1[ \u00a0]%", text) is None
         seen.setdefault((source, component), []).append(abs(peak))
     # the largest effect of each component comes first
     for peaks in seen.values():
@@ -421,3 +423,39 @@ def test_a_stance_cut_by_unmeasured_frames_is_no_complete_stance_and_says_why(on
     for start, (a, b) in zip(starts, cuts, strict=True):
         assert f"ground contact {time[start]:.3f}–{time[a - 1]:.3f} s is cut" in section
         assert f"{time[a]:.3f}–{time[b]:.3f} s: this foot on the ground where no plate" in section
+
+
+#: The checks table's cells that wrap: every number, limit and time span is one line.
+CHECK_CELLS = """(() => {
+  const wrapped = [];
+  for (const cell of document.querySelectorAll("table.checks td:not(:nth-child(3))")) {
+    const range = document.createRange();
+    range.selectNodeContents(cell);
+    const lines = new Set([...range.getClientRects()].map((r) => Math.round(r.top)));
+    if (lines.size > 1) wrapped.push(cell.textContent);
+  }
+  return {wrapped, n: document.querySelectorAll("table.checks td").length};
+})()"""
+
+
+@pytest.mark.parametrize(
+    ("media", "width"),
+    [("screen", 1280), ("screen", 703), ("print", 703)],  # 703 px: A4 less 12 mm margins
+    ids=["1280-px", "narrow", "A4-print"],
+)
+def test_no_number_limit_or_time_span_of_the_checks_table_wraps(
+    walk_report,  # noqa: F811 (the fixture of test_report)
+    browser,  # noqa: F811
+    media,
+    width,
+):
+    browser.send(
+        "Emulation.setDeviceMetricsOverride",
+        {"width": width, "height": 900, "deviceScaleFactor": 1, "mobile": False},
+    )
+    browser.send("Emulation.setEmulatedMedia", {"media": media})
+    browser.send("Page.navigate", {"url": walk_report.resolve().as_uri()})
+    browser.wait_for("Page.loadEventFired")
+    found = browser.evaluate(CHECK_CELLS)
+    assert found["n"] > 0
+    assert found["wrapped"] == []

@@ -64,14 +64,15 @@ def _value(value: float, digits: int, unit: str, *, sign: bool = False) -> str:
     if not math.isfinite(value):
         return "—"
     text = (f"{value:+.{digits}f}" if sign else f"{value:.{digits}f}").replace("-", "−")
-    return f'<span class="number" data-value="{value!r}">{text}</span>{" " + unit if unit else ""}'
+    unit = f"\u00a0{unit}" if unit else ""  # a number and its unit on one line
+    return f'<span class="number" data-value="{value!r}">{text}</span>{unit}'
 
 
 def _when(t: float, row: pd.Series) -> str:
     """A time as % of the gait cycle where the stance has one, else in s."""
     if math.isfinite(row.cycle_start):
         share = 100.0 * (t - row.cycle_start) / (row.cycle_end - row.cycle_start)
-        return f"{share:.0f} %"
+        return f"{share:.0f}\u00a0%"
     return f"{t:.2f} s"
 
 
