@@ -58,28 +58,32 @@ __all__ = [
     "stick_chains",
 ]
 
-#: Fixed colours of the sources every analysis has (Okabe & Ito's colour-blind-safe palette).
+#: Fixed colours of the sources every analysis has: Okabe & Ito's colour-blind-safe palette,
+#: its orange darkened (#E69F00, 2.3:1 on white) so that every source's colour has a contrast
+#: of at least 3:1 against the white page (WCAG 2.1 for graphics; tests/test_plots_style.py).
 _FIXED_COLORS = {
     "gravity": "#0072B2",
-    "velocity": "#E69F00",
+    "velocity": "#B86E00",
     "ankle": "#009E73",
     "knee": "#D55E00",
     "hip": "#CC79A7",
     "contralateral": "#8C564B",
     "total": "#000000",
 }
-#: Colours of the other sources (muscles, the other leg's joints), in the Dataset's order (Tol).
+#: Colours of the other sources (muscles, the other leg's joints), in the Dataset's order:
+#: Paul Tol's muted palette with its pale colours darkened to 3:1 on white or more (teal
+#: #44AA99, olive #999933, cyan #88CCEE) or replaced (sand #DDCC77 by a darker rose;
+#: #6699CC left out, as it reads like gravity's blue).
 _OTHER_COLORS = (
     "#332288",
-    "#44AA99",
+    "#337A70",
     "#882255",
-    "#999933",
-    "#88CCEE",
+    "#7A7A29",
+    "#1F7A99",
     "#AA4499",
     "#117733",
-    "#DDCC77",
+    "#B5495B",
     "#661100",
-    "#6699CC",
 )
 #: Measured quantities (GRF from the force plate) are drawn in this grey, dashed.
 MEASURED_COLOR = "#7F7F7F"
