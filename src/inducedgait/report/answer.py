@@ -23,7 +23,7 @@ import xarray as xr
 
 from ..plots.style import SIDE_COLORS, source_label
 from ..results.validation import LIMITS, WINDOWS
-from .summary import readable
+from .summary import _stances_text, readable
 
 __all__ = [
     "answer_section",
@@ -415,10 +415,12 @@ def _leg_column(
     checks = _checks(result, summary, other[1], other[0]) if other else _checks(result, summary)
     heading = f'<h3 style="color:{color}">{html.escape(leg_name(side).capitalize())}</h3>'
     if readings.empty:
+        why = _stances_text(result).removeprefix("no complete stance")
+        why = html.escape(why) if why.startswith(": ") else ""
         return (
-            f'<div class="leg">{heading}<p>No complete stance is analysed (a stance needs a '
-            "plate that measures this foot alone in every frame; see the notes): nothing to "
-            f"read.</p>{checks}</div>"
+            f'<div class="leg">{heading}<p>No complete stance is analysed{why} (a stance needs '
+            "a plate that measures this foot alone, and every frame of it analysed; see the "
+            f"notes): nothing to read.</p>{checks}</div>"
         )
     first = readings[readings["stance"] == _stance_to_read(result, readings)]
     n_stances = readings["stance"].nunique()
