@@ -61,7 +61,10 @@ def test_report_is_one_self_contained_file(report):
     assert references, "the report refers to nothing: the figures are missing"
     for reference in references:
         assert not re.match(r"(?i)(https?:|//|ftp:|file:)", reference), reference
-        # data: URIs inside the page, or a figure file beside it
+        # data: URIs inside the page, a figure file beside it, or a part of the page
+        if reference.startswith("#"):
+            assert f'id="{reference[1:]}"' in page, reference
+            continue
         assert reference.startswith("data:image/png;base64,") or (path.parent / reference).is_file()
     assert "<link" not in page and "@import" not in page and "url(" not in page
     assert not re.search(r"<script[^>]*\bsrc=", page)

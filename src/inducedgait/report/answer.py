@@ -102,7 +102,8 @@ def sign_run(times: np.ndarray, values: np.ndarray, at: float) -> tuple[float, f
     times : ndarray, shape (n_frames,)
         The frames' times. Units: s.
     values : ndarray, shape (n_frames,)
-        A signed value per frame (NaN where not analysed, which ends a run).
+        A signed value per frame (NaN where not analysed, which ends a run). Units: any
+        (m/s² in the answer).
     at : float
         One of ``times``, where ``values`` is non-zero. Units: s.
 
