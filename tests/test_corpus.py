@@ -66,12 +66,7 @@ WALKING = (
     "others/ADemo1_rewrite_c3d_pc_float.c3d",
 )
 #: Those not analysed yet, and why (each must fail: a fix makes its test say so).
-NOT_YET = {
-    "c3d.org/sample28/dynamic.C3D": "its points as read lie within 4 cm of each other: the lab's "
-    "vertical axis cannot be told",
-    "c3d.org/sample28/type1.C3D": "its points as read lie within 8 cm of each other: the lab's "
-    "vertical axis cannot be told",
-}
+NOT_YET: dict[str, str] = {}
 
 #: One trial in every encoding: PC (Intel), DEC (VAX) and SGI (MIPS), integers and floats.
 ENCODINGS = {

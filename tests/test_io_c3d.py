@@ -658,8 +658,10 @@ def test_the_real_one_frame_trial_is_exit_2_not_a_traceback(tmp_path):
     )
 
 
-def test_frames_the_library_leaves_out_are_not_called_a_truncation(walk, tmp_path):
+def test_frames_the_library_leaves_out_are_read_or_not_called_a_truncation(walk, tmp_path):
     # POINT:FRAMES below the header's count: ezc3d reads that many, though every byte is there.
+    # Where the file's size is that of the header's frames, they are read (io/c3d_check.py);
+    # where it is neither's (two blocks more), the refusal says that they disagree.
     data = bytearray(walk[0].read_bytes())
     position = (data[0] - 1) * 512 + 4
     groups = {}
@@ -676,12 +678,17 @@ def test_frames_the_library_leaves_out_are_not_called_a_truncation(walk, tmp_pat
     struct.pack_into("<h", data, position + 12, 150)
     path = tmp_path / "frames.c3d"
     path.write_bytes(bytes(data))
+    markers, _, _ = read_c3d_lab(path)
+    expected, _, _ = read_c3d_lab(walk[0])
+    assert_array_equal(markers.positions, expected.positions)
+    assert any(f"POINT:FRAMES {N_FRAMES} given to the C3D library" in n for n in markers.notes)
+    path.write_bytes(bytes(data) + bytes(1024))
     with pytest.raises(InputError) as caught:
         read_c3d(path)
     assert str(caught.value) == (
         f"{path}: the C3D library read 150 of the {N_FRAMES} frames its header promises "
-        f"(POINT:FRAMES is 150), though the file's {len(data)} bytes hold them all: header and "
-        "parameters disagree"
+        f"(POINT:FRAMES is 150), though the file's {len(data) + 1024} bytes hold them all: "
+        "header and parameters disagree"
     )
 
 

@@ -381,7 +381,7 @@ def test_real_files_the_check_refused_are_read_with_their_notes(name, words):
         pytest.skip(f"shared data not found at {path}")
     c3d, _ = read_c3d_apart(path)  # the reader's notes begin with these
     layout = check_c3d_structure(path)
-    assert c3d["notes"] == layout.notes
+    assert c3d["notes"][: len(layout.notes)] == layout.notes
     if words is None:
         assert any(" " in key for _, key in layout.parameters)
     else:

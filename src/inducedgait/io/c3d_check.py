@@ -38,6 +38,7 @@ import signal
 import struct
 import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -81,6 +82,7 @@ class _Parameter:
     dimensions: tuple[int, ...]
     data: bytes
     offset: int
+    at: int  # the byte where its data begin
 
 
 @dataclass
@@ -106,6 +108,10 @@ class C3DLayout:
     plate_problem : str or None
         Why the force plates cannot be extracted from the parameters (the library would fail or
         read beyond them), or None.
+    offsets : dict of (str, str) to int
+        ``(group, name)`` -> the byte offset of the parameter's data in the file.
+    parameters_end : int
+        The byte after the last parameter entry, where the walk ended.
 
     Examples
     --------
@@ -129,6 +135,8 @@ class C3DLayout:
     )
     notes: list[str] = field(default_factory=list)
     plate_problem: str | None = None
+    offsets: dict[tuple[str, str], int] = field(default_factory=dict)
+    parameters_end: int = 0
 
     @property
     def n_frames(self) -> int:
@@ -306,6 +314,7 @@ def check_c3d_structure(path: str | os.PathLike[str]) -> C3DLayout:
         notes=notes,
     )
     parameters, walked = _walk(data, start, name, notes)
+    layout.parameters_end = walked
     if n_blocks and walked > end:
         notes.append(
             f"the C3D parameters run to byte {walked}, past the {n_blocks} blocks their section "
@@ -326,6 +335,7 @@ def check_c3d_structure(path: str | os.PathLike[str]) -> C3DLayout:
             entry.dimensions,
             _decode(entry.type, entry.dimensions, entry.data, processor),
         )
+        layout.offsets[(names[entry.group], entry.name)] = entry.at
     if orphans:
         notes.append(
             f"C3D parameter(s) of a group the file does not have, ignored: {', '.join(orphans)}"
@@ -359,7 +369,7 @@ def _walk(data: bytes, start: int, name: str, notes: list[str]) -> tuple[list[_P
         (step,) = struct.unpack_from("<H", data, after_name)
         cursor = after_name + 2
         if group < 0:
-            kind, dimensions, payload = 0, (), b""
+            kind, dimensions, payload, at = 0, (), b"", cursor
             entry_group = -group
         elif group == 0:
             raise _bad(f"{here}: entry {label!r} has group id 0", name)
@@ -395,6 +405,7 @@ def _walk(data: bytes, start: int, name: str, notes: list[str]) -> tuple[list[_P
                     name,
                 )
             payload = data[cursor : cursor + n_bytes]
+            at = cursor
             cursor += n_bytes
         if cursor + 1 > size:
             raise _bad(f"{here}: {label} has no room for its description in the file", name)
@@ -416,7 +427,7 @@ def _walk(data: bytes, start: int, name: str, notes: list[str]) -> tuple[list[_P
             )
         if step and after_name + step != following:
             disagree.append(f"{label} at byte {position}")
-        entries.append(_Parameter(entry_group, label, kind, dimensions, payload, position))
+        entries.append(_Parameter(entry_group, label, kind, dimensions, payload, position, at))
         position = following
         if not step:
             break
@@ -557,6 +568,183 @@ def _check_data(layout: C3DLayout, data: bytes, end: int, name: str) -> None:
         )
 
 
+#: A frame layout: points, analog values per frame (every channel's samples), frames.
+_Frames = tuple[int, int, int]
+
+
+def _header_frames(layout: C3DLayout) -> _Frames:
+    """The layout the C3D header states (words 2, 3, 4–5)."""
+    return layout.n_points, layout.n_analog, layout.n_frames
+
+
+def _read_frames(c3d: dict[str, Any]) -> _Frames:
+    """The layout the C3D library read: points ``(4, n_points, n_frames)``, analogs ``(1,
+    n_channels, n_samples)``."""
+    _, n_points, n_frames = c3d["data"]["points"].shape
+    _, n_channels, n_samples = c3d["data"]["analogs"].shape
+    return n_points, (n_channels * n_samples // n_frames if n_frames else 0), n_frames
+
+
+def _data_bytes(layout: C3DLayout, frames: _Frames) -> int:
+    """Bytes of a data section of that layout, in the header's format (int16 or float32)."""
+    n_points, n_analog, n_frames = frames
+    return n_frames * (4 if layout.scale < 0 else 2) * (4 * n_points + n_analog)
+
+
+def _fits(layout: C3DLayout, frames: _Frames, size: int) -> bool:
+    """Whether a layout's data fill the file from the header's data start to its end, padded
+    to a 512-byte block or not."""
+    needed = _data_bytes(layout, frames)
+    held = size - (layout.data_start - 1) * BLOCK
+    return needed <= held <= -(-needed // BLOCK) * BLOCK
+
+
+def _shown(value: Any) -> str:
+    """A parameter's first value as the file holds it, or "missing"."""
+    if value is None or isinstance(value, str) or len(value) == 0:
+        return "missing"
+    return f"{value[0]:g}"
+
+
+def _disagreement(layout: C3DLayout, read: _Frames) -> tuple[str, str]:
+    """What the header and the parameters (as the library reads them) say, part by part."""
+    header = _header_frames(layout)
+    said, other = [], []
+    if header[0] != read[0]:
+        said.append(f"{header[0]} points")
+        other.append(f"{read[0]} points (POINT:USED {_shown(layout.value('POINT', 'USED'))})")
+    if header[1] != read[1]:
+        said.append(f"{header[1]} analog values per frame")
+        used, rate = layout.value("ANALOG", "USED"), layout.value("ANALOG", "RATE")
+        point_rate = layout.value("POINT", "RATE")
+        other.append(
+            f"{read[1]} analog values per frame (ANALOG:USED {_shown(used)}, ANALOG:RATE "
+            f"{_shown(rate)}, POINT:RATE {_shown(point_rate)})"
+        )
+    if header[2] != read[2]:
+        said.append(f"{header[2]} frames")
+        other.append(f"{read[2]} frames (POINT:FRAMES {_shown(layout.value('POINT', 'FRAMES'))})")
+    return ", ".join(said), ", ".join(other)
+
+
+def _float32(value: float) -> float:
+    return struct.unpack("<f", struct.pack("<f", value))[0]
+
+
+def _analog_rate(per_frame: int, point_rate: float) -> float:
+    """ANALOG:RATE as a 32-bit float whose ratio to POINT:RATE the library truncates to
+    ``per_frame`` (the product rounded down would give one sample fewer). Units: Hz."""
+    rate = _float32(per_frame * point_rate)
+    while rate / _float32(point_rate) < per_frame:
+        (bits,) = struct.unpack("<I", struct.pack("<f", rate))
+        rate = struct.unpack("<f", struct.pack("<I", bits + 1))[0]
+    return rate
+
+
+def _header_changes(layout: C3DLayout, read: _Frames) -> list[tuple[str, str, int, float]] | None:
+    """The parameters that make the library read the header's layout: ``(group, name, type,
+    value)``, those the file holds with another value or lacks; None where no such change is
+    safe (analog channels without a scale and offset each)."""
+    n_points, n_analog, n_frames = _header_frames(layout)
+    changes: list[tuple[str, str, int, float]] = []
+    if read[0] != n_points:
+        changes.append(("POINT", "USED", 2, n_points))
+    if read[1] != n_analog:
+        per_frame = layout.samples_per_frame
+        if n_analog and (not per_frame or n_analog % per_frame):
+            return None
+        channels = n_analog // per_frame if n_analog else 0
+        for key in ("SCALE", "OFFSET"):
+            values = layout.value("ANALOG", key)
+            if channels and (values is None or isinstance(values, str) or len(values) < channels):
+                return None
+        changes.append(("ANALOG", "USED", 2, channels))
+        if channels:
+            point_rate = layout.value("POINT", "RATE")
+            rate = layout.rate if _shown(point_rate) in ("missing", "0") else point_rate[0]
+            changes.append(("ANALOG", "RATE", 4, _analog_rate(per_frame, rate)))
+    # The library takes the header's frame count where POINT:FRAMES is missing or 0.
+    if read[2] != n_frames and _shown(layout.value("POINT", "FRAMES")) not in ("missing", "0"):
+        changes.append(("POINT", "FRAMES", 2, n_frames))
+    return [
+        change
+        for change in changes
+        if _shown(layout.value(change[0], change[1])) != f"{change[3]:g}"
+    ]
+
+
+def _encoded(kind: int, value: float, processor: str) -> bytes:
+    """One value as a C3D parameter holds it: int16 (type 2; beyond 32767 as unsigned) or a
+    float (type 4; DEC: 4 × the IEEE value with its 16-bit halves swapped)."""
+    if kind == 2:
+        return struct.pack("<H" if value > 32767 else "<h", int(value))
+    if processor == "DEC" and value:
+        raw = struct.pack("<f", value * 4.0)
+        return raw[2:4] + raw[0:2]
+    return struct.pack("<f", value)
+
+
+def _entry(name: str, group: int, body: bytes = b"") -> bytes:
+    """A C3D parameter (`body`: type, dimension count, data) or group entry (no body), without
+    a description; its next-entry pointer leads to the byte after it."""
+    label = name.encode("ascii")
+    return (
+        bytes([len(label), group & 0xFF]) + label + struct.pack("<H", 2 + len(body) + 1) + body
+    ) + b"\x00"
+
+
+def _patched(
+    data: bytes, layout: C3DLayout, changes: list[tuple[str, str, int, float]]
+) -> bytes | None:
+    """The file with `changes` made in its parameters: values overwritten in place, missing
+    parameters (and groups) inserted at the start of the section, the data moved by whole
+    blocks where the section outgrows its room (header word 9, the section's block count and
+    every DATA_START moved with them). None where that cannot be done safely."""
+    copy = bytearray(data)
+    groups = dict(layout.groups)
+    inserted = bytearray()
+    for group, key, kind, value in changes:
+        entry = layout.parameters.get((group, key))
+        if entry is not None:
+            had, dimensions, _ = entry
+            if had not in (2, 4) or math.prod(dimensions) < 1:
+                return None
+            at = layout.offsets[(group, key)]
+            copy[at : at + _TYPES[had]] = _encoded(had, value, layout.processor)
+            continue
+        if group not in groups:
+            groups[group] = max(groups.values(), default=0) + 1
+            if groups[group] > 127:
+                return None
+            inserted += _entry(group, -groups[group])
+        body = bytes([kind, 0]) + _encoded(kind, value, layout.processor)
+        inserted += _entry(key, groups[group], body)
+    if not inserted:
+        return bytes(copy)
+    start = (data[0] - 1) * BLOCK
+    data_start = (layout.data_start - 1) * BLOCK
+    if data_start < layout.parameters_end:
+        return None  # the data begin inside the parameters: no room to move them
+    old = bytes(copy[start + 4 : data_start])
+    kept = max(len(old.rstrip(b"\x00")), layout.parameters_end - start - 4)
+    section = bytes(copy[start : start + 4]) + bytes(inserted) + old[:kept] + b"\x00"
+    room = (data_start - start) // BLOCK
+    n_blocks = max(room, -(-len(section) // BLOCK))
+    moved = n_blocks - room  # blocks the data move by
+    if n_blocks > 255 or layout.data_start + moved > 65535:
+        return None
+    grown = bytearray(section.ljust(n_blocks * BLOCK, b"\x00"))
+    head = bytearray(copy[:start])
+    if moved:
+        grown[2] = n_blocks
+        struct.pack_into("<H", head, 16, layout.data_start + moved)
+        for (group, key), (kind, dimensions, values) in layout.parameters.items():
+            if key == "DATA_START" and kind == 2 and math.prod(dimensions) >= 1:
+                at = layout.offsets[(group, key)] - start + len(inserted)
+                grown[at : at + 2] = _encoded(2, int(values[0]) % 65536 + moved, layout.processor)
+    return bytes(head) + bytes(grown) + bytes(copy[data_start:])
+
+
 def read_c3d_apart(path: str | os.PathLike[str]) -> tuple[dict[str, Any], Exception | None]:
     """Read a checked C3D file with ezc3d in a child process, as plain dicts and arrays.
 
@@ -594,6 +782,7 @@ def read_c3d_apart(path: str | os.PathLike[str]) -> tuple[dict[str, Any], Except
     name = str(path)
     layout = check_c3d_structure(path)
     plates = layout.plate_problem is None
+    lenient = False
     try:
         try:
             outcome = _run_child(path, plates=plates, lenient=False)
@@ -606,16 +795,88 @@ def read_c3d_apart(path: str | os.PathLike[str]) -> tuple[dict[str, Any], Except
                 raise _Refused(
                     f"{refused}; read again with its ignore_bad_formatting: {again}", True
                 ) from again
+            lenient = True
             layout.notes.append(
                 f"the C3D library refuses the file by default ({refused}); read with its "
                 "ignore_bad_formatting"
             )
     except _Refused as failed:
         raise _bad(str(failed), name) from failed
+    outcome, plates = _by_size(path, layout, outcome, plates, lenient)
     c3d = outcome["c3d"]
     c3d["notes"] = list(layout.notes)
     plate_error = outcome["plate_error"] if plates else layout.plate_problem
     return c3d, None if plate_error is None else RuntimeError(plate_error)
+
+
+def _by_size(
+    path: str | os.PathLike[str],
+    layout: C3DLayout,
+    outcome: dict[str, Any],
+    plates: bool,
+    lenient: bool,
+) -> tuple[dict[str, Any], bool]:
+    """Where the header and the parameters disagree on the frame layout, the one whose size the
+    file's data section has; the outcome read that way and whether the plates were extracted.
+
+    The library trusts the parameters. Where only the header's layout fits the file, a copy of
+    the file whose parameters say what the header says (a temporary file, removed after) is
+    read instead; where that cannot be made or read, or neither layout fits, the file is read
+    as the library reads it. Each case is a note.
+    """
+    read = _read_frames(outcome["c3d"])
+    header = _header_frames(layout)
+    if read == header:
+        return outcome, plates
+    size = Path(path).stat().st_size
+    header_fits, read_fits = _fits(layout, header, size), _fits(layout, read, size)
+    said, other = _disagreement(layout, read)
+    held = size - (layout.data_start - 1) * BLOCK
+    sizes = (
+        f"the file's data section has {held} bytes; the C3D header's {said} need "
+        f"{_data_bytes(layout, header)}, the parameters' {other} {_data_bytes(layout, read)}"
+    )
+    if read_fits and not header_fits:
+        layout.notes.append(f"{sizes}: read with the parameters', which fit")
+        return outcome, plates
+    if not header_fits or read_fits:
+        fit = "both fit" if read_fits else "neither fits"
+        layout.notes.append(f"{sizes}: {fit}, read as the C3D library reads the parameters")
+        return outcome, plates
+    changes = _header_changes(layout, read)
+    copy = None if changes is None else _patched(read_bytes(path, kind="C3D"), layout, changes)
+    if changes is None or copy is None:
+        layout.notes.append(
+            f"{sizes}: the header's fit, but its layout cannot be given to the C3D library "
+            "safely: read as the library reads the parameters"
+        )
+        return outcome, plates
+    channels = header[1] // layout.samples_per_frame if header[1] else 0
+    problem = _check_plates(layout, channels, str(path))
+    handle, temporary = tempfile.mkstemp(prefix="inducedgait-", suffix=".c3d")
+    try:
+        with os.fdopen(handle, "wb") as file:
+            file.write(copy)
+        again = _run_child(temporary, plates=problem is None, lenient=lenient)
+    except _Refused as refused:
+        again, failed = None, str(refused)
+    finally:
+        os.unlink(temporary)
+    if again is not None and _read_frames(again["c3d"]) != header:
+        again, failed = None, f"it read {_read_frames(again['c3d'])}"
+    if again is None:
+        layout.notes.append(
+            f"{sizes}: the header's fit, but the C3D library did not read a copy with them "
+            f"({failed}): read as the library reads the parameters"
+        )
+        return outcome, plates
+    given = ", ".join(f"{group}:{key} {value:g}" for group, key, _, value in changes)
+    layout.notes.append(
+        f"{sizes}: read with the header's, which fit ({given} given to the C3D library in a "
+        "temporary copy of the file)"
+    )
+    layout.plate_problem = problem
+    return again, problem is None
 
 
 class _Refused(Exception):
