@@ -207,6 +207,24 @@ def test_an_implausible_trial_is_refused_or_analysed_with_a_warning(walk, name, 
     assert found and found[0].endswith("(analysed anyway: --allow-implausible)")
 
 
+def test_a_finding_on_a_median_says_in_which_frames_it_holds(walk):
+    # The mtp in cm: out of reach (above 2.5 m) except where it stands lowest, on the ground
+    # (2-2.5 cm there): the finding names those frames' times, and --start/--end.
+    broken = changed(walk[0], mtp_y=lambda f: 100 * f.mtp_y)
+    height = broken.mtp_y.to_numpy()
+    out = (height > 2.5) | (height < -0.3)
+    assert 0 < out.sum() < out.size
+    first = int(np.argmax(out))
+    last = first + int(np.argmin(out[first:])) - 1  # the end of the first run
+    trial = load_trial(broken)
+    notes = check_trial(trial, Options(allow_implausible=True))[1]
+    found = [n for n in notes if "column mtp_y: median height" in n]
+    assert len(found) == 1, found
+    span = f"{broken.time[first]:.3f}–{broken.time[last]:.3f} s"
+    assert f"out of reach in {out.sum()} of {out.size} frames ({span}, " in found[0], found[0]
+    assert "--start, --end leave them out)" in found[0]
+
+
 @pytest.mark.parametrize(
     ("factor", "refused"), [(2.0, True), (1.2, False), (1.0, False), (0.8, False), (0.5, True)]
 )

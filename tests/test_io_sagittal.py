@@ -100,6 +100,22 @@ def test_vertical_axis_refuses_short_and_slanted_vectors():
         vertical_axis(np.tile([0.0, 1.0, 1.0], (3, 1)))
 
 
+def test_a_refusal_of_the_vertical_says_in_which_frames_it_holds():
+    # Frames 0-5 (0.00-0.05 s) and 9 short, the others a metre: the median is short.
+    time = np.arange(10) / 100
+    up = np.tile([0.0, 0.0, 0.01], (10, 1))
+    up[6:9] = [0.0, 0.0, 1.0]
+    with pytest.raises(InputError) as caught:
+        vertical_axis(up, time=time)
+    assert "; shorter than 0.3 m in 7 of 10 frames (0.000–0.050 s, 0.090 s; --start, --end " in (
+        str(caught.value)
+    )
+    # Slanted in every frame: no interval helps.
+    with pytest.raises(InputError) as caught:
+        vertical_axis(np.tile([0.0, 1.0, 1.0], (4, 1)), time=time[:4])
+    assert "more than 30° off every axis, in every frame (0.000–0.030 s)" in str(caught.value)
+
+
 def walk(
     time: np.ndarray, direction: np.ndarray, *, belt: float = 0.0, speed: float = 1.2
 ) -> tuple[np.ndarray, list[np.ndarray], list[np.ndarray]]:

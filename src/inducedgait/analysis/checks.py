@@ -86,6 +86,7 @@ from ..core.kinematics import first_and_second_derivative, lowpass
 from ..core.model import ONE_LEG_POINTS, Model
 from ..core.options import BODY_MASS_RANGE, DEFAULTS, Options, flag
 from ..errors import InputError
+from ..io.gaps import held_in
 from ..io.trial import Trial
 
 __all__ = [
@@ -552,6 +553,12 @@ def _spike_note(columns: str, size: float, unit: str, spikes: np.ndarray, repair
     )
 
 
+def _marker_map(side: str | None) -> str:
+    """``" (--marker-map names others)"`` for a lab file's leg, whose points come from its
+    markers; nothing for a trial table."""
+    return "" if side is None else f" ({flag('marker_map')} names others)"
+
+
 def _check_jumps(trial: Trial, clean: dict[str, np.ndarray]) -> None:
     """Refuse a point that moves faster than any body part between two frames.
 
@@ -614,11 +621,13 @@ def _check_direction(trial: Trial, findings: _Findings) -> bool:
         for upper, lower in (("shoulder", "hip"), ("hip", "knee"), ("knee", "ankle"))
     ]
     if sum(_median_below(rise, 0.0) for rise in rises) >= 2:
-        rises = [float(np.median(rise)) for rise in rises]
+        held = sum((rise < 0.0).astype(int) for rise in rises) >= 2
+        medians = [float(np.median(rise)) for rise in rises]
         findings.add(
-            f"y points down: the hip is {-rises[1]:.3g} m below the knee and the knee "
-            f"{-rises[2]:.3g} m below the ankle (medians); y must point up (DESIGN §1): negate "
-            "every y column (points, grf_y, cop_y)"
+            f"y points down: the hip is {-medians[1]:.3g} m below the knee and the knee "
+            f"{-medians[2]:.3g} m below the ankle (medians; two of the three segments hang "
+            f"down {held_in(held, trial.time)}); y must point up (DESIGN §1): negate every y "
+            "column (points, grf_y, cop_y)"
         )
         return False
     # y up, yet one segment upside down: a walker's trunk, thigh and shank stand upright.
@@ -627,16 +636,17 @@ def _check_direction(trial: Trial, findings: _Findings) -> bool:
     ):
         if _median_below(rise, 0.0):
             findings.add(
-                f"the {upper} is {-float(np.median(rise)):.3g} m below the {lower} (median) while "
-                f"y points up: the segment {lower} → {upper} stands on its head; {upper}_y or "
-                f"{lower}_y in another unit, or the wrong marker?"
+                f"the {upper} is {-float(np.median(rise)):.3g} m below the {lower} (median; "
+                f"below it {held_in(rise < 0.0, trial.time)}) while y points up: the segment "
+                f"{lower} → {upper} stands on its head; {upper}_y or {lower}_y in another unit, "
+                f"or the wrong marker{_marker_map(trial.side)}?"
             )
     forward = points["mtp"][:, 0] - points["ankle"][:, 0]
     if _median_below(forward, 0.0):
         findings.add(
-            f"the foot points along −x (the mtp behind the ankle in {np.mean(forward < 0):.0%} "
-            "of the frames): the subject walks towards −x, but x must point forward (DESIGN "
-            "§1): negate every x column (points, grf_x, cop_x)"
+            f"the foot points along −x (the mtp behind the ankle "
+            f"{held_in(forward < 0.0, trial.time)}): the subject walks towards −x, but x must "
+            "point forward (DESIGN §1): negate every x column (points, grf_x, cop_x)"
             + ("" if trial.side is None else " or give --progression")
         )
     return True
@@ -648,13 +658,17 @@ def _check_heights(trial: Trial, findings: _Findings) -> None:
         if not _median_within(values[:, 1], *HEIGHT_RANGE):
             height = float(np.median(values[:, 1]))
             hint = _unit_hint(height, (0.0, HEIGHT_RANGE[1]), "m")
+            low, high = HEIGHT_RANGE
+            held = (values[:, 1] < low) | (values[:, 1] > high)
             findings.add(
-                f"column {point}_y: median height {height:.4g} m; a point of the body is "
-                f"{HEIGHT_RANGE[0]:g}–{HEIGHT_RANGE[1]:g} m above the ground"
+                f"column {point}_y: median height {height:.4g} m, out of reach "
+                f"{held_in(held, trial.time)}; a point of the body is {low:g}–{high:g} m "
+                "above the ground"
                 + (
                     f"{hint}: convert {point}_x and {point}_y"
                     if hint
-                    else "; is the ground at y = 0 and this the right marker?"
+                    else "; is the ground at y = 0 and this the right marker"
+                    f"{_marker_map(trial.side)}?"
                 )
             )
 
@@ -664,23 +678,28 @@ def _check_lengths(
     findings: _Findings,
     lengths_3d: dict[str, np.ndarray] | None = None,
     time: np.ndarray | None = None,
+    side: str | None = None,
 ) -> list[str]:
     """Each segment's median length within the human range, and steady over the trial.
 
     A segment whose length in the plane varies while its 3-D length (`lengths_3d`, where the
     reader had 3-D points) stays steady is turning out of the sagittal plane, not mislabelled:
     a note, not a finding. A swinging length's finding says when it is shortest and longest
-    (`time`, s), so that ``--start``/``--end`` can leave that part out. Returns the notes.
+    (`time`, s), so that ``--start``/``--end`` can leave that part out; a median out of range
+    says in which frames it is out. `side`: the leg of a lab file (its markers can be mapped
+    otherwise), None for a trial table. Returns the notes.
     """
     notes = []
     for name, length in lengths.items():
         low, high = LENGTH_RANGES[name]
         if not _median_within(length, low, high):
             median = float(np.median(length))
+            held = (length < low) | (length > high)
+            where = "" if time is None else f", out of range {held_in(held, time)}"
             findings.add(
-                f"segment {_SEGMENT_NAMES[name]}: median length {median:.3g} m; a person's "
-                f"{name} is {low:g}–{high:g} m: points swapped (knee and ankle?), a point in "
-                "another unit, or the wrong marker?"
+                f"segment {_SEGMENT_NAMES[name]}: median length {median:.3g} m{where}; a "
+                f"person's {name} is {low:g}–{high:g} m: points swapped (knee and ankle?), a "
+                f"point in another unit, or the wrong marker{_marker_map(side)}?"
             )
             continue
         # The percentiles lie within the shortest and longest frame, the median above the
@@ -814,7 +833,7 @@ def check_trial(trial: Trial, options: Options) -> tuple[Trial, list[str]]:
     _check_geometry(trial, lengths)
     if _check_direction(trial, findings):
         _check_heights(trial, findings)
-    notes += _check_lengths(lengths, findings, trial.lengths_3d, trial.time)
+    notes += _check_lengths(lengths, findings, trial.lengths_3d, trial.time, trial.side)
     _check_forces(trial, findings)
     return trial, [*notes, *_unfiltered(trial, options.cutoff), *findings.close()]
 

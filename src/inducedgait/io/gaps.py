@@ -29,7 +29,14 @@ from scipy.interpolate import CubicSpline
 from ..core.options import DEFAULTS
 from ..errors import InputError
 
-__all__ = ["FilledMarkers", "fill_gaps", "find_runs", "frame_ranges", "missing_samples"]
+__all__ = [
+    "FilledMarkers",
+    "fill_gaps",
+    "find_runs",
+    "frame_ranges",
+    "held_in",
+    "missing_samples",
+]
 
 
 def missing_samples(positions: np.ndarray, *, zeros: bool = True) -> np.ndarray:
@@ -116,6 +123,43 @@ def frame_ranges(runs: Sequence[tuple[int, int]], *, offset: int = 0, limit: int
     shown = [f"{a + offset}" if a == b else f"{a + offset}–{b + offset}" for a, b in runs[:limit]]
     more = f", … ({len(runs) - limit} more)" if len(runs) > limit else ""
     return ", ".join(shown) + more
+
+
+def held_in(held: np.ndarray, time: np.ndarray, *, limit: int = 3) -> str:
+    """Where a finding over a trial holds: its frames, their time spans, what leaves them out.
+
+    Where they are not all the frames, ``--start``/``--end`` can leave them out.
+
+    Parameters
+    ----------
+    held : ndarray of bool, shape (n_frames,)
+        The frames where it holds.
+    time : ndarray, shape (n_frames,)
+        Frame times. Units: s.
+    limit : int, default 3
+        Show at most this many spans.
+
+    Returns
+    -------
+    str
+        E.g. ``"in every frame (0.000–1.990 s)"``, ``"in no frame"``.
+
+    Examples
+    --------
+    >>> held_in(np.array([False, True, True, False]), np.arange(4) / 100)
+    'in 2 of 4 frames (0.010–0.020 s; --start, --end leave them out)'
+    """
+    runs = [
+        f"{time[a]:.3f} s" if a == b else f"{time[a]:.3f}–{time[b]:.3f} s"
+        for a, b in find_runs(held)
+    ]
+    if not runs:
+        return "in no frame"
+    shown = ", ".join(runs[:limit]) + (f", … ({len(runs)} spans)" if len(runs) > limit else "")
+    n_held = int(np.count_nonzero(held))
+    if n_held == len(held):
+        return f"in every frame ({shown})"
+    return f"in {n_held} of {len(held)} frames ({shown}; --start, --end leave them out)"
 
 
 @dataclass(frozen=True)

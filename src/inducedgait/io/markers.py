@@ -1210,7 +1210,7 @@ def lab_trial(
     if found_optional:
         notes.append(f"to tell the plates apart: {', '.join(found_optional)}")
 
-    vertical = vertical_axis(lab["shoulder"] - lab["ankle"], source=source)
+    vertical = vertical_axis(lab["shoulder"] - lab["ankle"], source=source, time=time)
     i_up = "xyz".index(vertical[1])
     if progression is None:
         feet = [foot_lab[key] for key in foot_lab if key[1] in ("ankle", "mtp")]

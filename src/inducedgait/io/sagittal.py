@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
+from .gaps import held_in
 
 __all__ = [
     "AXES",
@@ -42,6 +43,8 @@ AXES = ("+x", "-x", "+y", "-y", "+z", "-z")
 #: A detected direction may lie this far off the lab axis it is snapped to before it is an
 #: error (a lab whose walkway is diagonal to its axes). Units: degrees.
 _MAX_OFF_AXIS = 30.0
+#: Shortest shoulder − ankle that tells the vertical. Units: m.
+_MIN_UP = 0.3
 
 
 def axis_vector(axis: str) -> np.ndarray:
@@ -83,7 +86,9 @@ def _snap(direction: np.ndarray, candidates: tuple[int, ...]) -> tuple[str, floa
     return f"{sign}{'xyz'[i_axis]}", off
 
 
-def vertical_axis(up: np.ndarray, *, source: str = "<markers>") -> str:
+def vertical_axis(
+    up: np.ndarray, *, source: str = "<markers>", time: np.ndarray | None = None
+) -> str:
     """The lab axis that points up, from vectors that point up in each frame.
 
     Parameters
@@ -93,6 +98,9 @@ def vertical_axis(up: np.ndarray, *, source: str = "<markers>") -> str:
         Units: m.
     source : str, default ``"<markers>"``
         The file, for messages.
+    time : ndarray, shape (n_frames,), optional
+        Frame times, for a refusal to say in which frames the vector is too short or off the
+        axes. Units: s.
 
     Returns
     -------
@@ -112,19 +120,29 @@ def vertical_axis(up: np.ndarray, *, source: str = "<markers>") -> str:
     up = np.asarray(up, dtype=np.float64)
     median = np.nanmedian(up[np.isfinite(up).all(axis=1)], axis=0)
     length = float(np.linalg.norm(median))
-    if not np.isfinite(length) or length < 0.3:
+    frames = np.linalg.norm(up, axis=1)
+    if not np.isfinite(length) or length < _MIN_UP:
+        where = (
+            ""
+            if time is None
+            else f"; shorter than {_MIN_UP:g} m {held_in(frames < _MIN_UP, time)}"
+        )
         raise InputError(
             f"cannot tell the lab's vertical axis: shoulder − ankle is {length:.3g} m long "
-            f"in the median frame (x, y, z {', '.join(f'{v:.3g}' for v in median)} m), where a "
-            "person's is about a metre: points in another unit than the file states, image "
-            "or 2-D coordinates, or the wrong markers?",
+            f"in the median frame (x, y, z {', '.join(f'{v:.3g}' for v in median)} m){where}, "
+            "where a person's is about a metre: points in another unit than the file states, "
+            "image or 2-D coordinates, or the wrong markers (--marker-map names others)?",
             file=source,
         )
     axis, off = _snap(median, (0, 1, 2))
     if off > _MAX_OFF_AXIS:
+        # A frame's vector is off every axis where its largest component is below cos 30°.
+        aside = np.max(np.abs(up), axis=1) < np.cos(np.radians(_MAX_OFF_AXIS)) * frames
+        where = "" if time is None else f", {held_in(aside, time)}"
         raise InputError(
             f"cannot tell the lab's vertical axis: shoulder − ankle points {off:.0f}° away from "
-            f"the nearest lab axis ({axis})",
+            f"the nearest lab axis ({axis}) in the median frame; more than {_MAX_OFF_AXIS:g}° "
+            f"off every axis{where}: the wrong markers (--marker-map names others)?",
             file=source,
         )
     return axis
