@@ -20,7 +20,7 @@ import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
 from inducedgait.io.c3d import read_c3d_lab
-from inducedgait.io.c3d_check import read_c3d_apart
+from inducedgait.io.c3d_check import check_c3d_structure, read_c3d_apart
 
 from .test_io_c3d import write_walker
 from .test_io_c3d_check import entry
@@ -105,6 +105,31 @@ def test_points_the_parameters_leave_out_are_read_by_the_header(tmp_path):
     damaged.write_bytes(_with_value(data, "POINT", "USED", 0))
     notes = _same_reading(original, damaged)
     assert any("POINT:USED 12 given to the C3D library" in note for note in notes), notes
+
+
+def _filled(tmp_path: Path) -> Path:
+    """The written file with a text parameter that leaves 4 bytes before the data: an inserted
+    parameter moves the data by a block."""
+    written = tmp_path / "walk.c3d"
+    write_walker(written)
+
+    def room(n_texts: int) -> int:
+        c3d = ezc3d.c3d(str(written))
+        c3d.add_parameter("FILL", "TEXT", ["xy"] * n_texts)
+        c3d.write(str(tmp_path / "filled.c3d"))
+        layout = check_c3d_structure(tmp_path / "filled.c3d")
+        return (layout.data_start - 1) * 512 - layout.parameters_end
+
+    assert room(1 + (room(1) - 4) // 2) == 4
+    return tmp_path / "filled.c3d"
+
+
+def test_a_parameter_without_room_before_the_data_moves_them_by_a_block(tmp_path):
+    original = _filled(tmp_path)
+    damaged = tmp_path / "damaged.c3d"
+    damaged.write_bytes(_without(original.read_bytes(), "ANALOG", "RATE"))
+    notes = _same_reading(original, damaged)
+    assert any("ANALOG:RATE 1000 given to the C3D library" in note for note in notes), notes
 
 
 def test_the_temporary_copy_is_removed(tmp_path, monkeypatch):
