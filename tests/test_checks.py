@@ -225,6 +225,20 @@ def test_a_finding_on_a_median_says_in_which_frames_it_holds(walk):
     assert "--start, --end leave them out)" in found[0]
 
 
+def test_a_finding_names_its_instant_and_the_option_that_changes_it(walk):
+    # Forces in kN: the largest force's instant and the contact threshold's option; a wrong body
+    # mass: the option that gives another.
+    in_kn = changed(walk[0], grf_x=lambda f: f.grf_x / 1000, grf_y=lambda f: f.grf_y / 1000)
+    with pytest.raises(InputError) as caught:
+        analyze(in_kn, body_mass=WALKING_BODY_MASS)
+    peak = in_kn.time[in_kn.grf_y.idxmax()]
+    assert f"reaches {in_kn.grf_y.max():.4g} at {peak:.3f} s (never above" in str(caught.value)
+    assert "20 N, --contact-threshold)" in str(caught.value)
+    with pytest.raises(InputError) as caught:
+        analyze(walk[0], body_mass=35.0)
+    assert "or the wrong body mass (--body-mass)?" in str(caught.value)
+
+
 @pytest.mark.parametrize(
     ("factor", "refused"), [(2.0, True), (1.2, False), (1.0, False), (0.8, False), (0.5, True)]
 )

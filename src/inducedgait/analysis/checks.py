@@ -769,7 +769,9 @@ def _check_forces(trial: Trial, findings: _Findings) -> None:
     if spread > COP_HEIGHT_SPREAD:
         findings.add(
             f"column cop_y: the centre of pressure's height varies by {spread:.3g} m over the "
-            f"loaded frames; it lies on the plate's surface, at one height (within "
+            f"loaded frames (lowest at {trial.time[loaded][np.argmin(height)]:.3f} s, highest at "
+            f"{trial.time[loaded][np.argmax(height)]:.3f} s); it lies on the plate's surface, "
+            f"at one height (within "
             f"{COP_HEIGHT_SPREAD:g} m): cop_x and cop_y swapped, or the CoP of another frame?"
         )
     beyond = np.maximum(np.minimum(*loaded_x) - along, along - np.maximum(*loaded_x))
@@ -997,8 +999,9 @@ def check_contact(trial: Trial, active: np.ndarray, options: Options) -> list[st
     findings = _Findings(options, trial.source)
     findings.add(
         f"column grf_y: no frame has ground contact, yet the vertical force reaches "
-        f"{float(vertical.max()):.4g} (never above the contact threshold, "
-        f"{options.contact_threshold:g} N): forces in kN or in body weights? the table is in N "
+        f"{float(vertical.max()):.4g} at {trial.time[np.argmax(vertical)]:.3f} s (never above "
+        f"the contact threshold, {options.contact_threshold:g} N, "
+        f"{flag('contact_threshold')}): forces in kN or in body weights? the table is in N "
         "(if the foot never touches the ground and this is the plate's noise, leave out the grf "
         "and cop columns or set them to 0)"
     )
@@ -1091,7 +1094,7 @@ def check_body_weight(
                     f"on average, {total / weight:.3g} × the body weight ({origin}, "
                     f"{mass:.4g} kg: {weight:.4g} N); standing, they carry "
                     f"{1 - BODY_WEIGHT_TOLERANCE:g}–{1 + BODY_WEIGHT_TOLERANCE:g} × it: the wrong "
-                    "body mass, or forces in another unit?"
+                    f"body mass ({flag('body_mass')}), or forces in another unit?"
                 )
         elif options.contralateral is None and options.model_kind == "one-leg":
             # Never off the ground and no other leg: this foot alone holds the modelled chain
@@ -1104,8 +1107,9 @@ def check_body_weight(
                     f"averages {mean:.4g} N, {mean / chain:.3g} × the weight of the modelled "
                     f"leg and HAT ({float(body.mass.sum()):.4g} kg: {chain:.4g} N), which this "
                     f"foot alone holds up without another leg; it carries {low:g}–{high:g} × "
-                    "that: forces halved, doubled or in another unit, the wrong body mass, or "
-                    "the other foot on the ground too (then give --contralateral)?"
+                    "that: forces halved, doubled or in another unit, the wrong body mass "
+                    f"({flag('body_mass')}), or the other foot on the ground too (then give "
+                    f"{flag('contralateral')})?"
                 )
         else:
             # Never off the ground (standing, a squat, a cut stance): this foot carries between
@@ -1116,7 +1120,8 @@ def check_body_weight(
                     f"column grf_y: the foot has contact in every frame and its vertical force "
                     f"averages {mean:.4g} N, {mean / half:.3g} × half the body weight ({origin}, "
                     f"{mass:.4g} kg: {half:.4g} N); a foot carries {low:g}–{high:g} × that: "
-                    "forces doubled or in another unit, or the wrong body mass?"
+                    f"forces doubled or in another unit, or the wrong body mass "
+                    f"({flag('body_mass')})?"
                 )
     # A cycle's frames (start <= time < end) are a run of the increasing times: a slice holds
     # the same values in the same order as a mask would, and finds them without a pass.
@@ -1136,7 +1141,7 @@ def check_body_weight(
                 f"force averages {mean:.4g} N, {mean / half:.3g} × half the body weight "
                 f"({origin}, {mass:.4g} kg: {half:.4g} N); one foot carries "
                 f"{1 - BODY_WEIGHT_TOLERANCE:g}–{1 + BODY_WEIGHT_TOLERANCE:g} × that: forces "
-                "doubled or in another unit, or the wrong body mass?"
+                f"doubled or in another unit, or the wrong body mass ({flag('body_mass')})?"
             )
     return findings.close()
 
