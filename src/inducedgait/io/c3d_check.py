@@ -2,7 +2,8 @@
 
 The C3D library (ezc3d, C++) trusts the sizes a file states: one flipped byte in the parameter
 section (a dimension count of 255 where 0 stood) makes it read far beyond the data and crash the
-process that called it. Two defences, in this order:
+process that called it, and it trusts the parameters where they and the header disagree on
+the data's layout. Two defences and a check of the layout, in this order:
 
 1. :func:`check_c3d_structure` reads the header and walks the parameter section in Python as the
    library does (C3D manual, Motion Lab Systems 2008, ch. 2–3; entry after entry, each read by
@@ -25,8 +26,15 @@ process that called it. Two defences, in this order:
    Where the library refuses a file by default, it is read again with its
    ``ignore_bad_formatting`` (entries read by their lengths, the next-entry pointers not
    required to agree), and a note says so.
+3. The library lays each frame out by the parameters (``POINT:USED`` points × 4 values,
+   ``ANALOG:USED`` × ``ANALOG:RATE`` / ``POINT:RATE`` analog values, ``POINT:FRAMES`` frames).
+   Where that disagrees with the header (words 2, 3, 4–5), the size of the data section
+   decides: where only the header's layout fills it (padded to a 512-byte block or not), a
+   temporary copy of the file whose parameters say what the header says is read instead (the
+   copy outside any output folder, removed after); otherwise the library's reading stands.
+   Either way a note gives the sizes.
 
-Both take the file as it is and never write.
+Both take the file as it is and never write it (the copy of step 3 is another file).
 """
 
 from __future__ import annotations
