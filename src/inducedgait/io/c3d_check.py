@@ -652,7 +652,8 @@ def _analog_rate(per_frame: int, point_rate: float) -> float:
 def _header_changes(layout: C3DLayout, read: _Frames) -> list[tuple[str, str, int, float]] | None:
     """The parameters that make the library read the header's layout: ``(group, name, type,
     value)``, those the file holds with another value or lacks; None where no such change is
-    safe (analog channels without a scale and offset each)."""
+    safe (analog channels without a scale and offset each); empty where the parameters say it
+    already."""
     n_points, n_analog, n_frames = _header_frames(layout)
     changes: list[tuple[str, str, int, float]] = []
     if read[0] != n_points:
@@ -852,8 +853,8 @@ def _by_size(
         layout.notes.append(f"{sizes}: {fit}, read as the C3D library reads the parameters")
         return outcome, plates
     changes = _header_changes(layout, read)
-    copy = None if changes is None else _patched(read_bytes(path, kind="C3D"), layout, changes)
-    if changes is None or copy is None:
+    copy = _patched(read_bytes(path, kind="C3D"), layout, changes) if changes else None
+    if not changes or copy is None:
         layout.notes.append(
             f"{sizes}: the header's fit, but its layout cannot be given to the C3D library "
             "safely: read as the library reads the parameters"
