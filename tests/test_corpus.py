@@ -7,7 +7,7 @@ exception but :class:`~inducedgait.errors.InputError` is one), hang (the child's
 called "not a readable C3D file" while ezc3d, asked by this test in a process of its own with its
 defaults, reads it. The six encodings of one trial give the same numbers where ezc3d reads them,
 and the walking trials with force plates and a marker set a lab would call standard are
-analysed (expected to pass once marker sets are recognised and the body mass estimated).
+analysed (those not yet are strict xfails in NOT_YET, none now).
 """
 
 import subprocess
@@ -139,6 +139,29 @@ def test_the_encodings_of_one_trial_give_the_same_numbers(folder):
         assert len(other_plates) == len(plates) > 0
         for plate, expected in zip(other_plates, plates, strict=True):
             np.testing.assert_allclose(plate.force, expected.force, rtol=1e-6, atol=1e-6)
+
+
+def test_one_trial_under_two_marker_names_reads_the_same_points_and_forces():
+    # sample28's dynamic.C3D (Vicon's lower-case names) and type1.C3D (4-letter names) hold one
+    # trial; their parameters lack ANALOG:RATE and their data sections differ in size (no padding
+    # in one), so each is read by its header's layout: the same numbers come out of both.
+    markers, plates, _ = read_c3d_lab(_path("c3d.org/sample28/dynamic.C3D"))
+    other, other_plates, _ = read_c3d_lab(_path("c3d.org/sample28/type1.C3D"))
+    pairs = {
+        "r asis": "RASI",
+        "r mall": "RMALL",
+        "r met": "RMET",
+        "r hip": "RHIP",
+        "l mall": "LMALL",
+    }
+    for label, name in pairs.items():
+        mine = markers.positions[:, markers.labels.index(label)]
+        theirs = other.positions[:, other.labels.index(name)]
+        np.testing.assert_array_equal(mine, theirs)  # the same float32 values
+    assert len(plates) == len(other_plates) == 1
+    np.testing.assert_array_equal(plates[0].force, other_plates[0].force)
+    # A person's weight on the plate (N), whatever the lab's vertical axis (here y).
+    assert np.linalg.norm(plates[0].force, axis=1).max() > 500.0
 
 
 @pytest.mark.parametrize(
