@@ -114,6 +114,13 @@ def test_a_refusal_of_the_vertical_says_in_which_frames_it_holds():
     with pytest.raises(InputError) as caught:
         vertical_axis(np.tile([0.0, 1.0, 1.0], (4, 1)), time=time[:4])
     assert "more than 30° off every axis, in every frame (0.000–0.030 s)" in str(caught.value)
+    # A metre long in every frame but pointing every way (a damaged file): the median cancels.
+    scattered = np.vstack([np.eye(3), -np.eye(3)])
+    with pytest.raises(InputError) as caught:
+        vertical_axis(scattered, time=time[:6])
+    assert "m); longer in 6 of 6 frames, but pointing every way (their median cancels)" in str(
+        caught.value
+    )
 
 
 def walk(

@@ -122,11 +122,17 @@ def vertical_axis(
     length = float(np.linalg.norm(median))
     frames = np.linalg.norm(up, axis=1)
     if not np.isfinite(length) or length < _MIN_UP:
-        where = (
-            ""
-            if time is None
-            else f"; shorter than {_MIN_UP:g} m {held_in(frames < _MIN_UP, time)}"
-        )
+        short = frames < _MIN_UP
+        valid = int(np.count_nonzero(np.isfinite(frames)))
+        if time is None:
+            where = ""
+        elif 2 * np.count_nonzero(short) >= valid:
+            where = f"; shorter than {_MIN_UP:g} m {held_in(short, time)}"
+        else:
+            where = (
+                f"; longer in {valid - np.count_nonzero(short)} of {valid} frames, but pointing "
+                "every way (their median cancels)"
+            )
         raise InputError(
             f"cannot tell the lab's vertical axis: shoulder − ankle is {length:.3g} m long "
             f"in the median frame (x, y, z {', '.join(f'{v:.3g}' for v in median)} m){where}, "
