@@ -144,6 +144,20 @@ def test_the_temporary_copy_is_removed(tmp_path, monkeypatch):
     assert os.listdir(scratch) == []
 
 
+def test_without_a_writable_temporary_folder_the_library_s_reading_stands(tmp_path, monkeypatch):
+    data = _written(tmp_path)
+    damaged = tmp_path / "damaged.c3d"
+    damaged.write_bytes(_without(data, "ANALOG", "RATE"))
+
+    def refused(*args, **kwargs):
+        raise PermissionError(13, "Permission denied", "/tmp")
+
+    monkeypatch.setattr(tempfile, "mkstemp", refused)
+    c3d, _ = read_c3d_apart(damaged)
+    assert_array_equal(c3d["data"]["points"], ezc3d.c3d(str(damaged))["data"]["points"])
+    assert any("did not read a copy with them (no temporary copy: " in n for n in c3d["notes"])
+
+
 def test_where_neither_layout_fits_the_file_is_read_as_the_library_reads_it(tmp_path):
     data = _written(tmp_path)
     damaged = tmp_path / "damaged.c3d"

@@ -862,15 +862,20 @@ def _by_size(
         return outcome, plates
     channels = header[1] // layout.samples_per_frame if header[1] else 0
     problem = _check_plates(layout, channels, str(path))
-    handle, temporary = tempfile.mkstemp(prefix="inducedgait-", suffix=".c3d")
+    again, failed = None, ""
     try:
-        with os.fdopen(handle, "wb") as file:
-            file.write(copy)
-        again = _run_child(temporary, plates=problem is None, lenient=lenient)
-    except _Refused as refused:
-        again, failed = None, str(refused)
-    finally:
-        os.unlink(temporary)
+        handle, temporary = tempfile.mkstemp(prefix="inducedgait-", suffix=".c3d")
+    except OSError as err:  # no writable temporary folder
+        failed = f"no temporary copy: {err}"
+    else:
+        try:
+            with os.fdopen(handle, "wb") as file:
+                file.write(copy)
+            again = _run_child(temporary, plates=problem is None, lenient=lenient)
+        except (_Refused, OSError) as refused:
+            failed = str(refused)
+        finally:
+            os.unlink(temporary)
     if again is not None and _read_frames(again["c3d"]) != header:
         again, failed = None, f"it read {_read_frames(again['c3d'])}"
     if again is None:
