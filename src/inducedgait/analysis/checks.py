@@ -393,7 +393,8 @@ def _check_rate(trial: Trial, findings: _Findings, cutoff: float | None) -> bool
     if cutoff is not None and cutoff < MIN_CUTOFF:
         findings.add(
             f"cutoff {cutoff:g} Hz: below {MIN_CUTOFF:g} Hz the filter removes the gait itself "
-            "(a stride lasts about a second; 6 Hz is usual)"
+            f"(a stride lasts about a second; {DEFAULTS.cutoff:g} Hz is usual: {flag('cutoff')} "
+            f"{DEFAULTS.cutoff:g})"
         )
     step = trial.frame_step
     rate = 1.0 / step
