@@ -386,3 +386,23 @@ def test_real_files_the_check_refused_are_read_with_their_notes(name, words):
         assert any(" " in key for _, key in layout.parameters)
     else:
         assert any(words in note for note in layout.notes), layout.notes
+
+
+def test_an_entry_whose_name_is_not_text_is_shown_in_hex():
+    # BTK's sample of a broken parameter chain: the entry after LABELS lands mid-entry.
+    path = (
+        Path(__file__).resolve().parents[1]
+        / ".."
+        / "shared"
+        / "data"
+        / "btk-samples"
+        / "others"
+        / "badParameterOffset.c3d"
+    )
+    if not path.is_file():
+        pytest.skip(f"shared data not found at {path}")
+    with pytest.raises(InputError) as raised:
+        inducedgait.io.c3d_check.check_c3d_structure(path)
+    message = str(raised.value)
+    assert message.isprintable(), message
+    assert "name is not text (00 ff 02" in message

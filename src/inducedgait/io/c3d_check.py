@@ -388,7 +388,7 @@ def _walk(data: bytes, start: int, name: str, notes: list[str]) -> tuple[list[_P
             kind = struct.unpack_from("b", data, cursor)[0]
             n_dimensions = data[cursor + 1]
             if kind not in _TYPES:
-                shown = repr(label) if len(label) <= 24 else f"{label[:24]!r}…"
+                shown = _shown_name(label)
                 after = f" (the entry after {entries[-1].name})" if entries else ""
                 raise _bad(
                     f"{here}{after}: parameter {shown} has type {kind}; known: -1, 1, 2, 4", name
@@ -456,6 +456,14 @@ def _count(layout: C3DLayout, group: str, key: str, name: str) -> int | None:
     if isinstance(values, str) or len(values) == 0:
         raise _bad(f"{group}:{key} holds no number", name)
     return int(values[0]) if values[0] >= 0 else int(values[0]) + 65536
+
+
+def _shown_name(label: str) -> str:
+    """An entry's name for a message: quoted if it is text, else its first bytes in hex."""
+    if label.isprintable():
+        return repr(label) if len(label) <= 24 else f"{label[:24]!r}…"
+    raw = label.encode("latin-1", "replace")[:8].hex(" ")
+    return f"whose {len(label)}-byte name is not text ({raw} …: the entry before points amiss)"
 
 
 def _labels(layout: C3DLayout, group: str) -> int:
