@@ -4,8 +4,8 @@ Run from the repository root: ``python benchmarks/power_balance.py`` (about 30 s
 DIR`` for another place of ``opensim-walk`` and ``pig-flatfoot``, default ``../shared/data``;
 ``--trials`` to pick some of them). Prints, per trial and leg, Markdown tables of W (power)
 and N (GRF) per stance, ``RMS / max`` over the stance's frames from 100 ms after heel strike
-(as ``inducedgait validate`` prints them; a stance cut by the record is marked ``(cut)`` and
-taken from its first frame).
+(as ``inducedgait validate`` prints them; complete stances only, a stance cut by the record
+being partial and not judged).
 
 The power check (Hof & Otten 2005) compares the joint moments' power ``Σ M (ω_distal −
 ω_proximal)`` with the power their induced accelerations deliver to the segments. Their
@@ -137,17 +137,15 @@ def parts(result) -> dict[str, np.ndarray]:
 
 
 def stances(result) -> list[tuple[str, np.ndarray, np.ndarray]]:
-    """Each stance's label, its frames from 100 ms after heel strike (all of a stance cut at
-    its start) and all its frames."""
+    """Each complete stance's label, its frames from 100 ms after heel strike and all its
+    frames (a stance cut by the record is partial and not judged: results/stances.py)."""
     time = result.time.to_numpy()
     out = []
     for first, last in stance_frames(result):
         whole = np.arange(first, last)
-        cut = first == 0 or last == time.size
-        later = whole if first == 0 else whole[time[whole] >= time[first] + AFTER_HEEL_STRIKE]
+        later = whole[time[whole] >= time[first] + AFTER_HEEL_STRIKE]
         if later.size:
-            label = f"{time[first]:.2f}–{time[last - 1]:.2f} s" + (" (cut)" if cut else "")
-            out.append((label, later, whole))
+            out.append((f"{time[first]:.2f}–{time[last - 1]:.2f} s", later, whole))
     return out
 
 

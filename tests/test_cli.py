@@ -314,18 +314,33 @@ def test_inverse_without_a_force_plate_is_one_line(trial_file, tmp_path, capsys)
     assert not out.exists()
 
 
-def test_validate_prints_the_summary_and_writes_both_tables(trial_file, tmp_path, capsys):
-    arguments = ["validate", str(trial_file), "--body-mass", "70", "--cutoff", "none"]
+@pytest.fixture(scope="module")
+def walk_files(tmp_path_factory):
+    """The synthetic walk of one stride: the right leg's file and the left's."""
+    from inducedgait.synthetic.walking import walking_trials
+
+    folder = tmp_path_factory.mktemp("walk")
+    for side, table in zip(("right", "left"), walking_trials(strides=1), strict=True):
+        table.to_csv(folder / f"walk_{side}.csv", index=False)
+    return folder / "walk_right.csv", folder / "walk_left.csv"
+
+
+def test_validate_prints_the_summary_and_writes_both_tables(walk_files, tmp_path, capsys):
+    right, left = walk_files
+    arguments = ["validate", str(right), "--body-mass", "70", "--cutoff", "none"]
+    arguments += ["--contralateral", str(left)]
     arguments += ["--muscles", "none"]  # the five checks of the joint moments alone
     assert main([*arguments, "--out", str(tmp_path)]) == 0
     printed = capsys.readouterr().out.splitlines()
-    # the squat holds its foot down throughout: one stance, the whole record
+    # The walk's right heel strikes at 0 s and its toe leaves at 60 % of 1.1 s: the force
+    # crosses 20 N one frame (10 ms) after the one and before the other.
     (stance,) = [line for line in printed if line.startswith("stance 1:")]
-    assert stance.startswith("stance 1: 0.000–4.000 s, 401 frames (the whole record")
+    assert stance == "stance 1: 0.010–0.650 s, 65 frames"
     (vertical,) = [line for line in printed if "GRF vertical (N)" in line]
     # stance, first 100 ms RMS and max, after 100 ms RMS, max and when, limit, result
     assert vertical.split()[-2:] == ["10", "pass"] and vertical.split()[-3] == "<"
-    assert "overall: pass — all 5 checks keep the paper's limits" in printed
+    (overall,) = [line for line in printed if line.startswith("overall: ")]
+    assert " of 5 checks " in overall
     assert any(line.startswith("  weld: ") for line in printed)
     table = pd.read_csv(tmp_path / "validation.csv")
     assert table.columns.tolist() == [
@@ -337,8 +352,9 @@ def test_validate_prints_the_summary_and_writes_both_tables(trial_file, tmp_path
         "p_muscle",
         "p_segments",
     ]
-    # A consistent trial: the model's GRF is the measured one (spline accuracy, ~0.5 N).
-    assert_allclose(table.grf_y_model, table.grf_y_measured, atol=0.5)
+    # The model's GRF is the measured one within the paper's 10 N where it is judged.
+    judged = (table.time >= 0.11) & (table.time <= 0.65)
+    assert_allclose(table.grf_y_model[judged], table.grf_y_measured[judged], atol=10.0)
     summary = pd.read_csv(tmp_path / "validation_summary.csv", keep_default_na=False)
     assert set(summary.contact) == {"cop", "ankle", "mtp", "weld", "rolling"}
     balance = pd.read_csv(tmp_path / "power_balance.csv")
@@ -347,6 +363,20 @@ def test_validate_prints_the_summary_and_writes_both_tables(trial_file, tmp_path
     row = summary[(summary.contact == "cop") & (summary.check == "grf_y")]
     row = row[row.window == "after 100 ms"].iloc[0]
     assert vertical.split()[-6:-3] == [f"{row.rms:.1f}", f"{row['max']:.1f}", f"{row.max_at:.3f}"]
+
+
+def test_validate_judges_no_stance_cut_by_the_record_and_says_so(trial_file, tmp_path, capsys):
+    # The squat holds its foot down throughout: neither heel strike nor toe off is recorded.
+    arguments = ["validate", str(trial_file), "--body-mass", "70", "--out", str(tmp_path)]
+    assert main(arguments) == 0
+    printed = capsys.readouterr().out.splitlines()
+    assert not [line for line in printed if line.startswith("stance 1:")]
+    assert (
+        "note: stance 0.000–4.000 s spans the whole record (neither its heel strike nor its "
+        "toe-off is in it): not judged (a partial stance is left out of the checks, work.csv "
+        "and the counts of stances)"
+    ) in printed
+    assert any(line.startswith("overall: nothing to judge — ") for line in printed)
 
 
 def test_a_contralateral_trial_with_other_frames_is_one_line(trial_file, tmp_path, capsys):

@@ -34,6 +34,9 @@ FIGURES = ["grf_check", "stick", "power", "work", "grf"]
 @pytest.fixture(scope="module")
 def result():
     full = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0, muscles=None)
+    # The squat's foot never leaves the ground, a stance the record cuts at both ends and so
+    # not judged: one complete stance, 0.5–3.5 s, for the checks and the work per stance.
+    full = full.assign(contact=full.contact & (full.time >= 0.5) & (full.time <= 3.5))
     # Three sources keep the rendering short; the notes and name test the escaping.
     return full.sel(source=SOURCES).assign_attrs(
         trial="walk <1> & run.csv", notes=["converted mm -> m", "filled 3 frames <gap>"]

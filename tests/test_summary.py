@@ -13,6 +13,17 @@ def result():
     return analyze(example_trial(), body_mass=70.0, cutoff=None)
 
 
+#: A stance within the squat's record (its foot never leaves the ground, so the whole-record
+#: stance is partial and has no work): heel strike at 0.5 s, toe off at 3.5 s.
+STRIKE, TOE_OFF = 0.5, 3.5
+
+
+@pytest.fixture(scope="module")
+def stood(result):
+    held = (result.time >= STRIKE) & (result.time <= TOE_OFF)
+    return result.assign(contact=result.contact & held)
+
+
 def test_the_parts_add_up_to_the_power_to_hat_and_leg(result):
     split = power_split(result)
     total = (result.power_linear + result.power_angular).sum("segment")
@@ -25,27 +36,36 @@ def test_the_parts_add_up_to_the_power_to_hat_and_leg(result):
     assert_allclose(split.sel(part="hat_horizontal"), by_hand, rtol=1e-12)
 
 
-def test_the_total_sources_work_over_stance_is_the_change_of_kinetic_energy(result):
+def test_the_total_sources_work_over_stance_is_the_change_of_kinetic_energy(stood):
     # The example is consistent: the total induced motion is the measured one, so its power is
-    # dT/dt and its work over the (whole-trial) stance is T(end) - T(start).
-    speed = result.com_velocity
-    kinetic = 0.5 * (result.segment_mass * (speed**2).sum("component")) + 0.5 * (
-        result.segment_inertia * result.angular_velocity**2
+    # dT/dt and its work over the stance is T(toe off) - T(heel strike).
+    speed = stood.com_velocity
+    kinetic = 0.5 * (stood.segment_mass * (speed**2).sum("component")) + 0.5 * (
+        stood.segment_inertia * stood.angular_velocity**2
     )
     kinetic = kinetic.sum("segment").values
-    work = work_table(result)
+    work = work_table(stood)
     stance = work[(work.phase == "stance") & (work.source == "total") & (work.part == "total")]
-    # Trapezoid over 4 s at 100 Hz of a smooth power: ~1e-4 J against ΔT ~ 1 J.
-    assert_allclose(stance.work.item(), kinetic[-1] - kinetic[0], atol=2e-3)
+    first, last = np.flatnonzero(stood.contact.values)[[0, -1]]
+    # Trapezoid over 3 s at 100 Hz of a smooth power: ~1e-4 J against ΔT ~ 1 J.
+    assert_allclose(stance.work.item(), kinetic[last] - kinetic[first], atol=2e-3)
 
 
-def test_muscle_work_is_the_integral_of_joint_power(result):
-    work = work_table(result)
+def test_muscle_work_is_the_integral_of_joint_power(stood):
+    work = work_table(stood)
     muscles = work[(work.phase == "stance") & (work.source == "muscles")].work.item()
-    power = result.joint_power.sel(joint=["ankle", "knee", "hip"]).sum("joint").values
-    # The squat's net muscle work is ~0: the bound is round-off of the integral of |power|.
-    scale = np.trapezoid(np.abs(power), result.time.values)
-    assert_allclose(muscles, np.trapezoid(power, result.time.values), rtol=0, atol=1e-12 * scale)
+    held = stood.contact.values
+    power = stood.joint_power.sel(joint=["ankle", "knee", "hip"]).sum("joint").values[held]
+    time = stood.time.values[held]
+    # The bound is round-off of the integral of |power|.
+    scale = np.trapezoid(np.abs(power), time)
+    assert_allclose(muscles, np.trapezoid(power, time), rtol=0, atol=1e-12 * scale)
+
+
+def test_a_stance_cut_by_the_record_has_no_work(result):
+    # The squat's foot never leaves the ground: neither its heel strike nor its toe off is in
+    # the record, so the numbers would be a fragment of a stance (and its push-off not one).
+    assert work_table(result).empty
 
 
 def test_a_stance_cut_by_frames_not_analysed_stays_out_of_the_work_and_the_checks():

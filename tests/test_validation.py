@@ -40,11 +40,18 @@ def result():
     )
 
 
-def with_swing_before(result, time):
-    """The same result with the foot off the ground before ``time`` (s): a heel strike there."""
+def with_stance(result, strike, toe_off):
+    """The same result with the foot on the ground only from ``strike`` to ``toe_off`` (s): a
+    complete stance, its heel strike and toe-off in the record."""
     lifted = result.copy(deep=True)
-    lifted["contact"] = lifted.contact & (lifted.time >= time)
+    lifted["contact"] = lifted.contact & (lifted.time >= strike) & (lifted.time <= toe_off)
     return lifted
+
+
+@pytest.fixture(scope="module")
+def walked(result):
+    """The squat with one complete stance, 1.0–3.9 s (frames 100–390 of 0–400)."""
+    return with_stance(result, 1.0, 3.9)
 
 
 def test_the_papers_limits_are_in_one_place():
@@ -122,16 +129,16 @@ def test_validation_table_holds_the_joint_moments_power_and_both_forces(result):
     assert_allclose(table.grf_y_measured, result.grf_measured.sel(component="y").values)
 
 
-def test_a_stance_is_split_at_100_ms_after_heel_strike(result):
-    lifted = with_swing_before(result, 1.0)
+def test_a_stance_is_split_at_100_ms_after_heel_strike(walked):
+    lifted = walked
     (stance,) = stances(lifted)
     time = lifted.time.values
-    assert (time[stance.first], stance.cut) == (1.0, "end")
+    assert (time[stance.first], time[stance.last]) == (1.0, 3.9)
     early, late = stance.windows["first 100 ms"], stance.windows["after 100 ms"]
     # 100 Hz: 1.00 … 1.09 s in the first 100 ms, 1.10 s (exactly 100 ms later) after it
     assert_allclose(time[early], np.arange(100, 110) / 100)
     assert time[late[0]] == pytest.approx(1.1)
-    assert late[-1] == time.size - 1
+    assert late[-1] == stance.last
     summary = validation_summary(lifted)
     rows = summary.set_index(["check", "source", "window"])
     later = rows.loc[("grf_y", "total", "after 100 ms")]
@@ -139,14 +146,32 @@ def test_a_stance_is_split_at_100_ms_after_heel_strike(result):
     assert later.window_frames == late.size and later.n_frames == early.size + late.size
 
 
-def test_a_stance_that_began_before_the_record_is_judged_100_ms_after_its_first_frame(result):
-    (stance,) = stances(result)  # the squat's foot never leaves the ground
-    assert stance.cut == "start and end"
-    assert result.time.values[stance.windows["after 100 ms"][0]] == pytest.approx(0.1)
+@pytest.mark.parametrize(
+    ("strike", "toe_off", "why"),
+    [
+        (-1.0, 3.9, "began before the record"),
+        (1.0, 9.0, "ends after the record"),
+        (-1.0, 9.0, "spans the whole record"),
+    ],
+)
+def test_a_stance_cut_by_the_record_is_not_judged(result, strike, toe_off, why):
+    # Its heel strike (so its first 100 ms) or its toe-off (so its push-off) is not in the
+    # record: a fragment of a stance, left out of the checks and named in the notes.
+    cut = with_stance(result, strike, toe_off)
+    assert stances(cut) == []
+    summary = validation_summary(cut)
+    assert summary.empty and verdict(summary).status == "none"
+    from inducedgait.results.stances import partial_stance_notes
+
+    (note,) = partial_stance_notes(cut)
+    assert why in note and note.endswith(
+        "not judged (a partial stance is left out of the checks, work.csv and the counts of "
+        "stances)"
+    )
 
 
-def test_a_force_error_after_100_ms_fails_and_one_before_is_not_judged(result):
-    lifted = with_swing_before(result, 1.0)
+def test_a_force_error_after_100_ms_fails_and_one_before_is_not_judged(walked):
+    lifted = walked.copy(deep=True)
     measured = lifted.grf_measured.values.copy()
     i_early, i_late = 103, 250  # 1.03 s (within 100 ms of heel strike) and 2.5 s
     measured[i_early, 1] -= 50.0
@@ -170,8 +195,8 @@ def test_a_force_error_after_100_ms_fails_and_one_before_is_not_judged(result):
     assert found.text.endswith("stance 1 vertical GRF 12.0 N at 2.500 s")
 
 
-def test_a_power_error_of_one_muscle_fails_that_muscle_only(result):
-    broken = result.copy(deep=True)
+def test_a_power_error_of_one_muscle_fails_that_muscle_only(walked):
+    broken = walked.copy(deep=True)
     own = broken.source_power.values.copy()
     i_soleus = list(broken.source.values).index("soleus")
     own[300, i_soleus] += 25.0  # 25 W off at 3.0 s: beyond the paper's 20 W
@@ -183,28 +208,29 @@ def test_a_power_error_of_one_muscle_fails_that_muscle_only(result):
     assert rows.loc[("power", "gastrocnemius", "after 100 ms")].result == "pass"
 
 
-def test_frames_not_analysed_are_left_out_of_the_windows(result):
-    gap = result.copy(deep=True)
+def test_frames_not_analysed_are_left_out_of_the_windows(walked):
+    gap = walked.copy(deep=True)
     measured = gap.grf_measured.values.copy()
     measured[200:220] = np.nan  # e.g. frames no plate measures alone (NaN in every output)
     gap["grf_measured"] = (("time", "component"), measured)
     rows = validation_summary(gap).set_index(["check", "source", "window"])
-    assert rows.loc[("grf_y", "total", "after 100 ms")].window_frames == 401 - 10 - 20
-    assert rows.loc[("power", "ankle", "after 100 ms")].window_frames == 401 - 10
+    # frames 100–390 in stance, less its first 100 ms (10 frames) and the 20 without a force
+    assert rows.loc[("grf_y", "total", "after 100 ms")].window_frames == 291 - 10 - 20
+    assert rows.loc[("power", "ankle", "after 100 ms")].window_frames == 291 - 10
 
 
-def test_the_batch_figures_pool_the_judged_frames(result):
-    lifted = with_swing_before(result, 1.0)
+def test_the_batch_figures_pool_the_judged_frames(walked):
+    lifted = walked
     summary = validation_summary(lifted)
     figures = trial_figures(summary)
     assert list(figures) == list(VALIDATION_FIGURES)
     table = validation_table(lifted)
-    late = lifted.time.values >= 1.1 - 1e-9
+    late = (lifted.time.values >= 1.1 - 1e-9) & lifted.contact.values
     difference = (table.grf_y_model - table.grf_y_measured).to_numpy()[late]
     assert_allclose(figures["grf_rms_y"], np.sqrt(np.mean(difference**2)), rtol=1e-12)
     assert_allclose(figures["grf_max_y"], np.abs(difference).max(), rtol=1e-12)
     balance = power_balance(lifted)
-    balance = balance[balance.time >= 1.1 - 1e-9]
+    balance = balance[(balance.time >= 1.1 - 1e-9) & (balance.time <= 3.9 + 1e-9)]
     power = (balance.p_segments - balance.p_source).to_numpy()
     assert_allclose(figures["power_rms"], np.sqrt(np.mean(power**2)), rtol=1e-9)
     assert figures["checks"] == "pass"
@@ -219,8 +245,8 @@ def test_without_stance_there_is_nothing_to_judge(result):
     assert np.isnan(trial_figures(summary)["grf_rms_y"])
 
 
-def test_without_a_force_plate_only_the_power_is_checked(result):
-    no_plate = result.copy(deep=True)
+def test_without_a_force_plate_only_the_power_is_checked(walked):
+    no_plate = walked.copy(deep=True)
     no_plate["grf_measured"] = no_plate.grf_measured * np.nan
     summary = validation_summary(no_plate)
     assert set(summary.check) == {"power"}

@@ -24,6 +24,7 @@ from ..core.rigid import FOOT_ERROR, FOOT_WEIGHT, MOVED_WARNING, OTHER_ERROR
 from ..errors import InputError
 from ..results.dataset import analysis_dataset, inverse_dataset, with_uncertainty
 from ..results.muscles import with_muscles
+from ..results.stances import partial_stance_notes
 from . import contralateral as other_leg
 from .checks import check_other_leg
 from .legs import Leg, describe_states, load_trial, prepare_leg
@@ -298,6 +299,8 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
     if muscles is not None:
         result = with_muscles(result, muscles, potential, [j.name for j in body.joints])
     result.attrs |= {
+        # The stances cut by the record or by frames not analysed, and why (results/stances.py).
+        "notes": [*result.attrs["notes"], *partial_stance_notes(result)],
         "belt_speed": belt,
         "contact_model": options.contact.name,
         "model_kind": options.model_kind,
@@ -564,7 +567,7 @@ def run_inverse(trial: TrialLike, options: Options) -> xr.Dataset:
     if leg.trial.grf is None:
         raise InputError("inverse dynamics needs grf_x, grf_y, cop_x, cop_y", file=leg.trial.source)
     moments, forces, residual = leg.inverse
-    return inverse_dataset(
+    result = inverse_dataset(
         time=leg.trial.time,
         source=leg.trial.source,
         joints=[joint.name for joint in leg.body.joints],
@@ -577,6 +580,8 @@ def run_inverse(trial: TrialLike, options: Options) -> xr.Dataset:
         analysed=leg.measured,
         lab_moments=leg.trial.lab_moments,
     )
+    result.attrs["notes"] = [*result.attrs["notes"], *partial_stance_notes(result)]
+    return result
 
 
 for _function in (analyze, inverse):

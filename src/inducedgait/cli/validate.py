@@ -68,18 +68,20 @@ def check_lines(summary: Any, result: Any) -> list[str]:
     Returns
     -------
     list of str
-        One line per stance (its times, frames and where the record cuts it), a table with
+        One line per complete stance (its times and frames), a table with
         one row per stance and check: RMS and largest difference in the first 100 ms and
         after it, when the largest came, the limit and pass or fail; and the verdict.
 
     Examples
     --------
-    >>> from inducedgait import analyze, example_trial
+    >>> from inducedgait import analyze
     >>> from inducedgait.results.validation import validation_summary
-    >>> result = analyze(example_trial(), body_mass=70.0, muscles=None)
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)
+    >>> result = analyze(right, body_mass=70.0, contralateral=left, cutoff=None, muscles=None)
     >>> lines = check_lines(validation_summary(result), result)
-    >>> lines[-1]
-    "overall: pass — all 5 checks keep the paper's limits"
+    >>> lines[-1].split(":")[:2]  # the synthetic ankle's power misses (README, demo)
+    ['overall', " FAIL — 1 of 5 checks misses the paper's limits"]
     """
     from ..results.validation import LIMITS, WINDOWS, verdict
 
@@ -89,17 +91,10 @@ def check_lines(summary: Any, result: Any) -> list[str]:
         f"{LIMITS['grf_y'].text} after the first 100 ms of each stance; each joint moment's "
         f"and muscle's segment power − its own power {LIMITS['power'].text}"
     ]
-    cut_text = {
-        "start": " (began before the record: its first 100 ms counted from the first frame)",
-        "end": " (ends with the record)",
-        "start and end": " (the whole record; its first 100 ms counted from the first frame)",
-    }
+    # Complete stances only (results/stances.py); the notes name the partial ones.
     stances = summary.drop_duplicates("stance")
     for row in stances.itertuples():
-        lines.append(
-            f"stance {row.stance}: {row.start:.3f}–{row.end:.3f} s, {row.n_frames} frames"
-            + cut_text.get(row.cut, "")
-        )
+        lines.append(f"stance {row.stance}: {row.start:.3f}–{row.end:.3f} s, {row.n_frames} frames")
     header = (
         f"{'stance':>6}  {'check':<34}{'first 100 ms':^16}{'after 100 ms':^24}{'limit':>8}  result"
     )

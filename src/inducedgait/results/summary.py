@@ -90,8 +90,11 @@ def work_table(result: xr.Dataset) -> pd.DataFrame:
 
     Examples
     --------
-    >>> from inducedgait import analyze, example_trial
-    >>> work = work_table(analyze(example_trial(), body_mass=70.0))
+    >>> from inducedgait import analyze
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)
+    >>> result = analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
+    >>> work = work_table(result)
     >>> sorted(set(work.phase)), work.columns.tolist()[-3:]
     (['push-off', 'stance'], ['source', 'part', 'work'])
     """
@@ -200,10 +203,14 @@ def source_readings(result: xr.Dataset, work: pd.DataFrame | None = None) -> pd.
 
     Examples
     --------
-    >>> from inducedgait import analyze, example_trial
-    >>> readings = source_readings(analyze(example_trial(), body_mass=70.0))
+    >>> from inducedgait import analyze
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)
+    >>> result = analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
+    >>> readings = source_readings(result)
     >>> readings.source.tolist()
-    ['gravity', 'velocity', 'ankle', 'knee', 'hip', 'soleus', 'gastrocnemius', 'total']
+    ['gravity', 'velocity', 'ankle', 'knee', 'hip', 'contralateral', 'soleus', 'gastrocnemius', \
+'total']
     """
     time = result["time"].values
     work = work_table(result) if work is None else work

@@ -142,7 +142,6 @@ SUMMARY_COLUMNS = (
     "start",
     "end",
     "n_frames",
-    "cut",
     "check",
     "source",
     "window",
@@ -290,24 +289,19 @@ class Stance:
         1, 2, … in order.
     first, last : int
         Its first and last frame.
-    cut : str
-        ``""``, or where the record cuts it: ``"start"`` (the heel strike is before the first
-        frame: its first 100 ms are counted from the first frame), ``"end"`` or ``"start and
-        end"``.
     windows : dict of str to ndarray
         :data:`WINDOWS` -> frame indices: the frames within 100 ms of its first frame, and the
         rest.
 
     Examples
     --------
-    >>> Stance(1, 5, 9, "", {}).cut == ""
-    True
+    >>> Stance(1, 5, 9, {}).last
+    9
     """
 
     number: int
     first: int
     last: int
-    cut: str
     windows: dict
 
 
@@ -322,29 +316,29 @@ def stances(result: xr.Dataset) -> list[Stance]:
     Returns
     -------
     list of Stance
-        Those of :func:`~inducedgait.results.stances.stance_frames`. A stance whose heel
-        strike lies before the record has its first 100 ms counted from the first frame, so
-        that no frame judged can lie within 100 ms of heel strike.
+        Those of :func:`~inducedgait.results.stances.stance_frames`: complete stances only,
+        so that the first 100 ms are counted from a heel strike in the record.
 
     Examples
     --------
-    >>> from inducedgait import analyze, example_trial
-    >>> (stance,) = stances(analyze(example_trial(), body_mass=70.0))
-    >>> stance.cut, stance.windows["first 100 ms"].size  # the squat never lifts its foot
-    ('start and end', 10)
+    >>> from inducedgait import analyze
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)
+    >>> result = analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
+    >>> (stance,) = stances(result)  # its strike at 0.01 s, its toe-off at 0.66 s
+    >>> stance.first, stance.last, stance.windows["first 100 ms"].size
+    (1, 65, 10)
     """
     time = result["time"].values
     found = []
     for number, (first, end) in enumerate(stance_frames(result), start=1):
         frames = np.arange(first, end)
         early = time[frames] - time[first] < AFTER_HEEL_STRIKE - _TIME_TOLERANCE
-        cut = [where for where, at in (("start", first == 0), ("end", end == time.size)) if at]
         found.append(
             Stance(
                 number,
                 int(first),
                 int(end - 1),
-                " and ".join(cut),
                 {WINDOWS[0]: frames[early], WINDOWS[1]: frames[~early]},
             )
         )
@@ -382,9 +376,9 @@ def validation_summary(result: xr.Dataset) -> pd.DataFrame:
     pandas.DataFrame
         :data:`SUMMARY_COLUMNS`, one row per stance (:func:`stances`), check, source and
         window with frames: ``contact`` (the contact model), ``stance`` (1, 2, …), ``start``,
-        ``end`` (s, its first and last frame), ``n_frames``, ``cut`` (by the record: ``""``,
-        ``start``, ``end``), ``check`` (:data:`CHECKS`: ``grf_x``, ``grf_y`` where the trial
-        has a measured GRF, and ``power``), ``source`` (``total`` for the GRF; each
+        ``end`` (s, its first and last frame), ``n_frames``, ``check`` (:data:`CHECKS`:
+        ``grf_x``, ``grf_y`` where the trial has a measured GRF, and ``power``), ``source``
+        (``total`` for the GRF; each
         :func:`moment_sources` for the power), ``window`` (:data:`WINDOWS`),
         ``window_start``, ``window_end`` (s), ``window_frames``, ``rms`` and ``max`` (of the
         absolute difference; N or W), ``max_at`` (s), ``limit`` (N or W; NaN where not
@@ -394,11 +388,14 @@ def validation_summary(result: xr.Dataset) -> pd.DataFrame:
 
     Examples
     --------
-    >>> from inducedgait import analyze, example_trial
-    >>> summary = validation_summary(analyze(example_trial(), body_mass=70.0))
+    >>> from inducedgait import analyze
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)
+    >>> result = analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
+    >>> summary = validation_summary(result)
     >>> judged = summary[summary.window == "after 100 ms"]
     >>> judged[["check", "source", "result"]].head(3).to_numpy().tolist()
-    [['grf_x', 'total', 'pass'], ['grf_y', 'total', 'pass'], ['power', 'ankle', 'pass']]
+    [['grf_x', 'total', 'pass'], ['grf_y', 'total', 'pass'], ['power', 'ankle', 'fail']]
     """
     time = result["time"].values
     contact = str(result.attrs.get("contact_model", ""))
@@ -421,7 +418,6 @@ def validation_summary(result: xr.Dataset) -> pd.DataFrame:
                         "start": float(time[stance.first]),
                         "end": float(time[stance.last]),
                         "n_frames": stance.last - stance.first + 1,
-                        "cut": stance.cut,
                         "check": check,
                         "source": source,
                         "window": window,
@@ -490,9 +486,12 @@ def verdict(summary: pd.DataFrame) -> Verdict:
 
     Examples
     --------
-    >>> from inducedgait import analyze, example_trial
-    >>> verdict(validation_summary(analyze(example_trial(), body_mass=70.0))).status
-    'pass'
+    >>> from inducedgait import analyze
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)
+    >>> result = analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
+    >>> verdict(validation_summary(result)).text[:42]
+    "1 of 7 checks misses the paper's limits: s"
     """
     judged = summary[summary["result"] != "not judged"]
     failed = judged[judged["result"] == "fail"]
@@ -538,10 +537,13 @@ def trial_figures(summary: pd.DataFrame) -> dict[str, float | str]:
 
     Examples
     --------
-    >>> from inducedgait import analyze, example_trial
-    >>> figures = trial_figures(validation_summary(analyze(example_trial(), body_mass=70.0)))
+    >>> from inducedgait import analyze
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)
+    >>> result = analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
+    >>> figures = trial_figures(validation_summary(result))
     >>> sorted(figures) == sorted(VALIDATION_FIGURES), figures["checks"]
-    (True, 'pass')
+    (True, 'fail')
     """
     judged = summary[summary["window"] == WINDOWS[1]]
     figures: dict[str, float | str] = {}
@@ -629,20 +631,21 @@ def power_balance_summary(result: xr.Dataset, table: pd.DataFrame) -> pd.DataFra
 
     Examples
     --------
-    >>> from inducedgait import analyze, example_trial
-    >>> result = analyze(example_trial(), body_mass=70.0, cutoff=None)
+    >>> from inducedgait import analyze
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)
+    >>> result = analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
     >>> summary = power_balance_summary(result, power_balance_table(result))
-    >>> summary.part.tolist(), bool(summary.difference_rms.max() < 1e-4)
-    (['stance', 'stance after 100 ms'], True)
+    >>> summary.part.tolist(), summary.n_frames.tolist()
+    (['stance', 'stance after 100 ms'], [65, 55])
     """
     time = table["time"].to_numpy()
     columns = ["difference", *(name for name in table.columns if name.startswith("reaction_"))]
     rows = []
     for first, last in stance_frames(result):
         frames = np.arange(first, last)
-        cut = first == 0
-        start = np.nan if cut else float(time[first])
-        later = frames if cut else frames[time[frames] >= start + AFTER_HEEL_STRIKE]
+        start = float(time[first])
+        later = frames[time[frames] >= start + AFTER_HEEL_STRIKE]
         for part, chosen in (("stance", frames), ("stance after 100 ms", later)):
             if not chosen.size:
                 continue
