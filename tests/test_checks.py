@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from numpy.testing import assert_allclose
+from numpy.testing import assert_allclose, assert_array_equal
 
 from inducedgait import InputError, analyze, example_trial
 from inducedgait.analysis.checks import NOISE_RATIO, check_trial, frame_list
@@ -298,18 +298,44 @@ def test_a_missing_body_mass_is_refused_with_the_other_findings(walk):
     assert message.endswith("--allow-implausible analyses them with a warning)")
 
 
-def test_the_other_leg_must_share_rate_and_span(walk):
+def test_the_other_leg_must_share_the_rate(walk):
     right, left = walk
     with pytest.raises(InputError) as caught:
         analyze(right, body_mass=WALKING_BODY_MASS, contralateral=left.iloc[::2])
     assert str(caught.value) == (
-        "<DataFrame>: column time: the other leg's times differ from this leg's: it has 111 "
+        "<DataFrame>: column time: the other leg's rate differs from this leg's: it has 111 "
         "frames at 50 Hz over 0–2.2 s, this leg (<DataFrame>) 221 frames at 100 Hz over 0–2.2 s: "
-        "both legs must share their frames (the same rate and time span; resample or cut the "
-        "other leg's trial)"
+        "both legs need the same rate and frames at the same instants (resample the other "
+        "leg's trial onto this leg's frames)"
     )
-    with pytest.raises(InputError, match=r"it has 200 frames at 100 Hz over 0–1.99 s"):
-        analyze(right, body_mass=WALKING_BODY_MASS, contralateral=left.iloc[:200])
+    far = left.assign(time=left.time + 10.0)
+    with pytest.raises(InputError, match=r"fewer than two frames within this leg's"):
+        analyze(right, body_mass=WALKING_BODY_MASS, contralateral=far)
+
+
+def test_the_other_leg_over_part_of_this_legs_frames_leaves_the_rest_unknown(walk):
+    # Both legs on one clock, the other's record shorter (as each side of one C3D file is
+    # kept over its own markers' frames): its load is unknown where it has no frames.
+    right, left = walk
+    whole = analyze(right, body_mass=WALKING_BODY_MASS, contralateral=left)
+    short = analyze(right, body_mass=WALKING_BODY_MASS, contralateral=left.iloc[:200])
+    time = short.time.values
+    assert_allclose(time, whole.time.values)
+    unknown = time > 1.99 + 1e-9
+    assert not short.analysed.values[unknown].any()
+    assert_array_equal(short.analysed.values[~unknown], whole.analysed.values[~unknown])
+    (note,) = [n for n in short.attrs["notes"] if "has no frame of its own" in n]
+    assert "in 21 frames of this leg's (frames 200–220; 2–2.2 s;" in note
+    # Away from the cut (the low-pass of the other leg reaches ~0.2 s at 6 Hz) its load is
+    # that of the whole record to 0.01 m/s² of the HAT's ~7 m/s²: its segments (Winter's table
+    # scaled to its median lengths, its body mass) come from fewer frames.
+    early = time < 1.5
+    hat = {"source": "contralateral", "segment": "hat"}
+    assert_allclose(
+        short.acceleration.sel(**hat).values[early],
+        whole.acceleration.sel(**hat).values[early],
+        atol=0.01,
+    )
 
 
 # --- impossible: always refused -------------------------------------------------------------------

@@ -380,7 +380,7 @@ def test_validate_judges_no_stance_cut_by_the_record_and_says_so(trial_file, tmp
 
 
 def test_a_contralateral_trial_with_other_frames_is_one_line(trial_file, tmp_path, capsys):
-    other = edit(trial_file, tmp_path, lambda f: f.iloc[:-3])
+    other = edit(trial_file, tmp_path, lambda f: f.iloc[::2])  # 50 Hz against 100 Hz
     out = tmp_path / "out"
     arguments = ["analyze", str(trial_file), "--body-mass", "70", "--contralateral", str(other)]
     assert main([*arguments, "--out", str(out)]) == 2

@@ -294,9 +294,12 @@ def test_a_treadmill_is_detected_and_powers_are_in_the_belt_frame(trial, result)
     assert float(abs(lab.power_linear - result.power_linear).max()) > 10.0
 
 
-def test_contralateral_frames_must_match(trial):
-    with pytest.raises(InputError, match=r"times differ"):
-        analyze(trial, body_mass=BODY_MASS, contralateral=trial.iloc[:-5])
+def test_contralateral_frames_must_be_on_this_legs_clock(trial):
+    with pytest.raises(InputError, match=r"the other leg's rate differs from this leg's"):
+        analyze(trial, body_mass=BODY_MASS, contralateral=trial.iloc[::2])
+    late = trial.assign(time=trial.time + 0.004)  # 100 Hz, 4 ms after this leg's frames
+    with pytest.raises(InputError, match=r"the other leg's frames fall between this leg's"):
+        analyze(trial, body_mass=BODY_MASS, contralateral=late)
 
 
 @pytest.mark.parametrize(

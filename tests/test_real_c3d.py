@@ -347,3 +347,21 @@ def test_the_files_own_events_agree_and_are_used(trial):
     assert "disagree" not in notes
     assert "heel strikes from the file's gait events" in notes
     assert_allclose(result.attrs["heel_strikes"], trial.events["foot_strike"])
+
+
+def test_each_side_of_one_file_gets_the_others_load_over_its_own_frames():
+    # sample04's two sides are kept over different frames (each its own markers' longest
+    # interval: the right 0.117–3.83 s, the left 0.1–3.75 s); the other side is put on this
+    # side's frames, not refused for a span of its own.
+    sample = PIG.parents[1] / "btk-samples" / "c3d.org" / "sample04" / "sub_labels.c3d"
+    if not sample.is_file():
+        pytest.skip(f"the btk sample is not at {sample} (../shared absent)")
+    right = read_trial(sample, side="right")
+    left = read_trial(sample, side="left")
+    assert right.n_frames != left.n_frames  # what made both legs fail before
+    result = analyze(sample, side="left", contralateral="other-side", muscles=None)
+    assert "contralateral" in result.source.values
+    # Where the right foot is on the ground unmeasured, its load is unknown: not analysed.
+    other = np.asarray(result.other_contact_state.values)
+    assert_array_equal(result.analysed.values[other == "unmeasured"], False)
+    assert result.analysed.values[other == "swing"].any()

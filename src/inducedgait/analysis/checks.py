@@ -1123,7 +1123,11 @@ def check_body_weight(
 
 
 def check_other_leg(trial: Trial, other: Trial) -> None:
-    """Refuse another leg whose frames are not this leg's (its rate or time span).
+    """Refuse another leg that is not on this leg's clock: its rate, or frames between these.
+
+    Its frames need not span this leg's (the two sides of one file are each kept over the
+    frames their own markers allow): :func:`~inducedgait.analysis.contralateral.on_frames`
+    puts it on this leg's frames, its load unknown where it has none.
 
     Parameters
     ----------
@@ -1133,7 +1137,9 @@ def check_other_leg(trial: Trial, other: Trial) -> None:
     Raises
     ------
     InputError
-        Naming both trials' rates, spans and frame counts.
+        Naming both trials' rates, spans and frame counts: another rate, frames at other
+        instants than this leg's (beyond 1 % of a frame), or fewer than two frames within
+        this leg's.
 
     Examples
     --------
@@ -1142,25 +1148,36 @@ def check_other_leg(trial: Trial, other: Trial) -> None:
     >>> from inducedgait.analysis.legs import load_trial
     >>> right, left = (load_trial(t) for t in walking_trials())
     >>> check_other_leg(right, left)
+    >>> check_other_leg(right, load_trial(walking_trials()[1].iloc[5:]))  # a later start
     >>> check_other_leg(right, replace(left, time=left.time * 2))
     Traceback (most recent call last):
     ...
-    inducedgait.errors.InputError: <DataFrame>: column time: the other leg's times differ ...
+    inducedgait.errors.InputError: <DataFrame>: column time: the other leg's rate differs ...
     """
 
     def describe(t: Trial) -> str:
         rate = 1.0 / t.frame_step
         return f"{t.n_frames} frames at {rate:.4g} Hz over {t.time[0]:.4g}–{t.time[-1]:.4g} s"
 
-    same = trial.n_frames == other.n_frames and np.allclose(
-        other.time, trial.time, rtol=0, atol=1e-6
+    step = trial.frame_step
+    # 1 % of a frame: clocks that differ in the rounding of their times, not in their frames.
+    tolerance = 0.01
+    same_rate = abs(other.frame_step - step) <= tolerance * step / max(trial.n_frames, 1)
+    position = (np.asarray(other.time) - trial.time[0]) / step
+    on_clock = bool(np.all(np.abs(position - np.rint(position)) <= tolerance))
+    within = int(np.count_nonzero((position > -0.5) & (position < trial.n_frames - 0.5)))
+    if same_rate and on_clock and within >= 2:
+        return
+    if not same_rate:
+        what = "the other leg's rate differs from this leg's"
+    elif not on_clock:
+        what = "the other leg's frames fall between this leg's"
+    else:
+        what = "the other leg has fewer than two frames within this leg's"
+    raise InputError(
+        f"{what}: it has {describe(other)}, this leg ({trial.source}) {describe(trial)}: both "
+        "legs need the same rate and frames at the same instants (resample the other leg's "
+        "trial onto this leg's frames)",
+        file=other.source,
+        column="time",
     )
-    if not same:
-        raise InputError(
-            f"the other leg's times differ from this leg's: it has {describe(other)}, this "
-            f"leg ({trial.source}) "
-            f"{describe(trial)}: both legs must share their frames (the same rate and time "
-            "span; resample or cut the other leg's trial)",
-            file=other.source,
-            column="time",
-        )

@@ -10,6 +10,7 @@ instead puts both legs under the HAT, each foot pinned in its own stance.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,7 @@ from ..core.model import Model, bilateral_model
 from ..core.options import HalfCycle, Options, OtherLeg, OtherSide
 from ..errors import InputError
 from ..io import LAB_SUFFIXES
+from ..io.gaps import find_runs, frame_ranges
 from ..io.model_toml import other_leg_suffix, read_other_leg
 from ..io.trial import Trial
 from .legs import Leg, load_trial
@@ -32,10 +34,12 @@ __all__ = [
     "check_mode",
     "half_cycle_load",
     "hip_load",
+    "on_frames",
     "other_leg_model",
     "other_leg_trial",
     "other_suffix",
     "two_legs",
+    "unknown_note",
 ]
 
 
@@ -97,6 +101,121 @@ def other_leg_model(model: Any) -> Any:
     True
     """
     return read_other_leg(model) if isinstance(model, str | os.PathLike) else model
+
+
+#: What the other leg's per-frame arrays hold where it has no frame of this leg's: numbers for
+#: the core that no output uses (those frames are not analysed), in the reader's own terms
+#: (no force, its centre of pressure and other foot unknown, the foot in swing).
+_UNKNOWN_FILL = {
+    "grf": 0.0,
+    "cop": np.nan,
+    "contact": 0,
+    "contact_state": "swing",
+    "ground_force": 0.0,
+    "other_foot": np.nan,
+    "lab_moments": np.nan,
+}
+
+
+def _on_frames(values: np.ndarray, name: str, index: np.ndarray, n_frames: int) -> np.ndarray:
+    """One per-frame array of the other leg put on this leg's ``n_frames`` frames."""
+    first, last = int(index[0]), int(index[-1]) + 1
+    before, after = first, n_frames - last
+    pad = [(before, after)] + [(0, 0)] * (values.ndim - 1)
+    if name == "points":
+        # Its points continued smoothly (an odd reflection, as a zero-phase filter pads), so
+        # that the low-pass over its own frames is as without the extra frames.
+        return np.pad(values, pad, mode="reflect", reflect_type="odd")
+    if name in _UNKNOWN_FILL:
+        return np.pad(values, pad, mode="constant", constant_values=_UNKNOWN_FILL[name])
+    return np.pad(values, pad, mode="edge")
+
+
+def on_frames(other: Trial, time: np.ndarray) -> tuple[Trial, np.ndarray]:
+    """The other leg's trial on this leg's frames, and where it has data.
+
+    Both legs on one clock (:func:`~inducedgait.analysis.checks.check_other_leg`), e.g. the
+    two sides of one C3D file, each kept over the frames its own markers allow: the other leg
+    is cut to this leg's frames, and where it has none its load is unknown. There its arrays
+    are filled (points continued smoothly, no force, the foot in swing) only so that the core
+    has numbers; those frames are not analysed.
+
+    Parameters
+    ----------
+    other : Trial
+        The other leg, as read, on this leg's clock (checked). Units: SI.
+    time : ndarray, shape (n_frames,)
+        This leg's frame times. Units: s.
+
+    Returns
+    -------
+    trial : Trial
+        The other leg on exactly these frames.
+    known : ndarray of bool, shape (n_frames,)
+        Where the other leg has a frame of its own.
+
+    Examples
+    --------
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = (load_trial(t) for t in walking_trials(strides=1))
+    >>> trial, known = on_frames(load_trial(walking_trials(strides=1)[1].iloc[:100]), right.time)
+    >>> trial.n_frames, int(known.sum())
+    (111, 100)
+    """
+    step = float(np.median(np.diff(time))) if time.size > 1 else 1.0
+    position = (np.asarray(other.time) - time[0]) / step
+    index = np.rint(position).astype(int)
+    inside = (index >= 0) & (index < time.size)
+    index = index[inside]
+    known = np.zeros(time.size, dtype=bool)
+    known[index] = True
+    if known.all() and other.n_frames == time.size:
+        return other, known
+    kept = np.flatnonzero(inside)
+    changes: dict[str, Any] = {"time": np.asarray(time, dtype=float)}
+    for item in dataclasses.fields(other):
+        value = getattr(other, item.name)
+        if item.name in ("time", "events"):  # events are times, not frames
+            continue
+        if isinstance(value, np.ndarray) and value.shape[:1] == (other.n_frames,):
+            changes[item.name] = _on_frames(value[kept], item.name, index, time.size)
+        elif isinstance(value, dict) and all(
+            isinstance(v, np.ndarray) and v.shape[:1] == (other.n_frames,) for v in value.values()
+        ):
+            changes[item.name] = {
+                key: _on_frames(v[kept], item.name, index, time.size) for key, v in value.items()
+            }
+    return dataclasses.replace(other, **changes), known
+
+
+def unknown_note(other: Trial, known: np.ndarray) -> str:
+    """The note on this leg's frames where the other leg has none (:func:`on_frames`).
+
+    Parameters
+    ----------
+    other : Trial
+        The other leg on this leg's frames. Units: s (its ``time``).
+    known : ndarray of bool, shape (n_frames,)
+        Where it has a frame of its own.
+
+    Returns
+    -------
+    str
+        Which frames and times, and that they are not analysed.
+
+    Examples
+    --------
+    >>> trial = Trial(np.arange(5) / 10.0, {}, source="left.csv")
+    >>> unknown_note(trial, np.array([0, 1, 1, 1, 0], dtype=bool))[:63]
+    'the other leg (left.csv) has no frame of its own in 2 frames of'
+    """
+    runs = find_runs(~np.asarray(known, dtype=bool))
+    spans = ", ".join(f"{other.time[a]:.6g}–{other.time[b]:.6g} s" for a, b in runs)
+    return (
+        f"the other leg ({other.source}) has no frame of its own in {int((~known).sum())} "
+        f"frames of this leg's (frames {frame_ranges(runs)}; {spans}; its record does not "
+        "cover them): its load on the HAT is unknown there, so they are not analysed (NaN)"
+    )
 
 
 def _check_same_frames(leg: Leg, other: Leg) -> None:

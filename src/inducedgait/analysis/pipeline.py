@@ -169,7 +169,11 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
         other_trial = other_leg.other_leg_trial(mode, trial, options)
         check_other_leg(leg_trial, other_trial)
         # The other leg on this leg's frames (its analysed interval, chosen around this leg's
-        # stances where not given), half a frame of slack for clocks that differ in rounding.
+        # stances where not given); where it has none, its load is unknown.
+        other_trial, known = other_leg.on_frames(other_trial, leg.trial.time)
+        if not known.all():
+            analysed = analysed & known
+            notes.append(other_leg.unknown_note(other_trial, known))
         half = 0.5 * leg.trial.frame_step
         framed = replace(options, start=leg.trial.time[0] - half, end=leg.trial.time[-1] + half)
         other = prepare_leg(other_trial, framed, other_leg.other_leg_model(options.model))
@@ -201,7 +205,9 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
         rolling = np.concatenate([one.held_acceleration(options.contact) for one in legs], axis=1)
     if other is not None:  # its frames are the analysed leg's (checked above)
         analysed = analysed & other.measured
-        said = describe_states(other.trial.time, other.state, other.trial.side or "other")
+        # Where it has no frame of its own, the note above says so.
+        state = np.where(known, other.state, "swing")
+        said = describe_states(other.trial.time, state, other.trial.side or "other")
         if said:
             notes.append(f"the other leg: {said}")
     # 4. The sources: gravity, velocity, the joint moments, the other leg, the muscles.
