@@ -1002,3 +1002,35 @@ def test_bad_input_to_the_command_is_one_line_and_exit_2(tmp_path, capsys, words
     assert len(output.err.splitlines()) == 1
     assert output.err.startswith(message.format(**fill))
     assert not (tmp_path / "out").exists()
+
+
+def test_one_worker_runs_without_pyarrow_and_says_what_it_leaves_out(tmp_path, monkeypatch, capsys):
+    # The README's install is `pip install .`, without the batch extra: a batch of one worker
+    # must still analyse every trial, leaving out only what needs pyarrow (combined.parquet).
+    # `import pyarrow.parquet` raises ImportError (pyarrow itself stays: pandas, imported
+    # already, uses it where it is installed).
+    monkeypatch.setitem(sys.modules, "pyarrow.parquet", None)
+    trials = write_trials(tmp_path / "in", 2)
+    out = tmp_path / "out"
+    assert (
+        main(["batch", str(tmp_path / "in" / "squat*.csv"), "--body-mass", "70", "--out", str(out)])
+        == 0
+    )
+    printed = capsys.readouterr().out.splitlines()
+    assert printed[-1] == (
+        "note: combined.parquet not written: the combined dataset needs pyarrow (pip install "
+        "'inducedgait[batch]'); each trial's tables are in its folder"
+    )
+    summary = pd.read_csv(out / "summary.csv")
+    assert summary.status.tolist() == ["ok", "ok"]
+    assert summary.normalised_over.tolist() == ["whole trial", "whole trial"]
+    assert not (out / "combined.parquet").exists()
+    for trial in trials:
+        assert (out / trial.stem / "power.csv").is_file()
+        assert not (out / trial.stem / "normalised.parquet").exists()
+    # With pyarrow back, the folders made without it are redone for their combined part.
+    monkeypatch.undo()
+    if HAS_PYARROW:
+        again = run_batch(trials, out, body_mass=70.0)
+        assert again.reused.tolist() == [False, False]
+        assert (out / "combined.parquet").is_file()

@@ -69,8 +69,9 @@ def _parser() -> argparse.ArgumentParser:
                 help="analyse many trials, in parallel on Dask, resumable, with a combined table",
                 description="Run analyze (and --validate, --report) on every trial matching the "
                 "patterns (.csv, .c3d, .trc); write OUT/<trial>/, summary.csv and "
-                "combined.parquet (needs pip install inducedgait[batch] for more than one "
-                "worker).",
+                "combined.parquet (pip install inducedgait[batch]: dask's distributed for more "
+                "than one worker, pyarrow for combined.parquet; without them one worker writes "
+                "the rest, and says so).",
             )
             add_batch_arguments(batch)
             continue

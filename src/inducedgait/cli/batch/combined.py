@@ -36,7 +36,15 @@ if TYPE_CHECKING:
     import pyarrow as pa
     import xarray as xr
 
-__all__ = ["N_SAMPLES", "UNITS", "CombinedDataset", "normalised_table", "write_parquet"]
+__all__ = [
+    "N_SAMPLES",
+    "UNITS",
+    "CombinedDataset",
+    "combined_available",
+    "cycles_of",
+    "normalised_table",
+    "write_parquet",
+]
 
 #: Samples of a normalised cycle, 0 … 100 %.
 N_SAMPLES = 101
@@ -52,6 +60,72 @@ UNITS = {
 }
 #: Dictionary-encode only the label columns (encoding the values costs time and saves nothing).
 _LABELS = ["trial", "normalised_over", "source", "quantity", "item"]
+
+
+#: What the batch says where it cannot write the combined dataset.
+WITHOUT_PYARROW = (
+    "combined.parquet not written: the combined dataset needs pyarrow (pip install "
+    "'inducedgait[batch]'); each trial's tables are in its folder"
+)
+
+
+def combined_available() -> bool:
+    """Whether pyarrow can be imported, so that the combined dataset can be written.
+
+    Without it (``pip install .`` alone) a batch still analyses every trial and writes its
+    tables and ``summary.csv``; only ``normalised.parquet`` and ``combined.parquet`` are left
+    out (:data:`WITHOUT_PYARROW`).
+
+    Returns
+    -------
+    bool
+        True where ``import pyarrow.parquet`` works.
+
+    Examples
+    --------
+    >>> combined_available()  # the test environment has it
+    True
+    """
+    try:
+        import pyarrow.parquet  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _cycles(result: xr.Dataset) -> tuple[list[tuple[float, float]], str]:
+    """The spans resampled, heel strike to heel strike (s), or the whole trial; and which."""
+    time_ = result["time"].values
+    strikes = result.attrs["heel_strikes"]
+    cycles = [(float(a), float(b)) for a, b in itertools.pairwise(strikes)]
+    if not cycles:
+        return [(float(time_[0]), float(time_[-1]))], "whole trial"
+    return cycles, "gait cycle"
+
+
+def cycles_of(result: xr.Dataset) -> tuple[int, str]:
+    """The number of cycles :func:`normalised_table` resamples and what they span.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        The trial's :func:`~inducedgait.analyze` result.
+
+    Returns
+    -------
+    n_cycles : int
+        The gait cycles; 1 when it is the whole trial.
+    normalised_over : {"gait cycle", "whole trial"}
+        What each cycle spans.
+
+    Examples
+    --------
+    >>> from inducedgait import analyze, example_trial
+    >>> cycles_of(analyze(example_trial(duration=2.0, rate=50.0), body_mass=70.0))
+    (1, 'whole trial')
+    """
+    cycles, over = _cycles(result)
+    return len(cycles), over
 
 
 def normalised_table(result: xr.Dataset, trial: str) -> tuple[pa.Table, int, str]:
@@ -85,11 +159,7 @@ def normalised_table(result: xr.Dataset, trial: str) -> tuple[pa.Table, int, str
     import pyarrow as pa
 
     time_ = result["time"].values
-    strikes = result.attrs["heel_strikes"]
-    cycles = [(float(a), float(b)) for a, b in itertools.pairwise(strikes)]
-    over = "gait cycle"
-    if not cycles:
-        cycles, over = [(float(time_[0]), float(time_[-1]))], "whole trial"
+    cycles, over = _cycles(result)
     segments = [str(s) for s in result.segment.values]
     joints = [str(j) for j in result.joint.values]
 

@@ -148,6 +148,7 @@ def batch_command(arguments: argparse.Namespace) -> int:
     >>> batch_command(parser.parse_args(["no-such-*.csv", "--out", "x", "--body-mass", "70"]))
     2
     """
+    from .combined import WITHOUT_PYARROW, combined_available
     from .run import run_batch
     from .settings import expand
 
@@ -191,4 +192,6 @@ def batch_command(arguments: argparse.Namespace) -> int:
     print(f"wrote {out / 'summary.csv'}")
     if (out / "combined.parquet").exists():
         print(f"wrote {out / 'combined.parquet'}")
+    elif not combined_available():
+        print(f"note: {WITHOUT_PYARROW}")
     return 1 if n_failed else 0

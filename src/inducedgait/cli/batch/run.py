@@ -62,7 +62,13 @@ from ...results.validation import (
     validation_table,
 )
 from .apart import Died, Worker
-from .combined import CombinedDataset, normalised_table, write_parquet
+from .combined import (
+    CombinedDataset,
+    combined_available,
+    cycles_of,
+    normalised_table,
+    write_parquet,
+)
 from .keys import own_outputs, trial_folder, trial_key, trial_keys
 from .reuse import (
     REPORT_FILES,
@@ -219,14 +225,18 @@ def run_trial(
                 "validation_summary.csv": summary,
             }
             figures = trial_figures(summary)
-        normalised, n_cycles, over = normalised_table(result, key)
+        # The trial's part of the combined dataset, where pyarrow is there to write it.
+        normalised, n_cycles, over = None, *cycles_of(result)
+        if combined_available():
+            normalised, n_cycles, over = normalised_table(result, key)
         analysed = time.perf_counter()
         paths = []
         if settings.report:
             paths += _write_report(result, folder)
         paths += write_tables_atomic(written, folder, durable=False)
-        write_parquet(normalised, folder / "normalised.parquet")
-        paths.append(folder / "normalised.parquet")
+        if normalised is not None:
+            write_parquet(normalised, folder / "normalised.parquet")
+            paths.append(folder / "normalised.parquet")
         time_ = result["time"].values
         row = {
             "trial": key,
@@ -464,7 +474,8 @@ def run_batch(
         ``workers`` not a positive integer, or when `out` is a file, cannot be written in or
         is in use by another command (naming the process: :func:`hold_folder`).
     InducedGaitError
-        If dask or pyarrow is missing, or the cluster cannot be started or reached.
+        If dask's distributed is missing for more than one worker or a scheduler, or the
+        cluster cannot be started or reached.
     KeyboardInterrupt
         When interrupted, after stopping the workers, removing incomplete outputs and writing
         ``summary.csv`` with the trials done so far.
@@ -473,8 +484,10 @@ def run_batch(
     -----
     A bad trial never stops the batch: its row says ``failed`` and why. Trials whose folder
     holds up-to-date outputs (same hash) are not run again (``reused``). ``combined.parquet``
-    is written when every trial has a row. Paths are made absolute before they go to the
-    workers (and so appear in the summary's ``file`` column).
+    is written when every trial has a row, where pyarrow is installed
+    (:func:`.combined.combined_available`; without it the rest is written all the same).
+    Paths are made absolute before they go to the workers (and so appear in the summary's
+    ``file`` column).
 
     Each trial's folder and its name in the summary (``trial``) is its stem made a plain,
     unique folder name (:func:`.keys.trial_keys`: ``...csv`` goes to ``trial/``, a second
@@ -529,7 +542,6 @@ def run_batch(
     per_trial = settings_for_trials(paths, defaults, settings)
     # Absolute paths, for workers that may run elsewhere (they need the same file system).
     paths = [path.absolute() for path in paths]
-    _require("pyarrow")
     if workers > 1 or scheduler is not None:
         _require("distributed")
     with hold_folder(out) as held:
@@ -549,6 +561,8 @@ def _reusable(out: Path, key: str, digest: str) -> dict | None:
     if folder.is_symlink():
         return None
     row = reusable_row(folder, digest)
+    if row is not None and combined_available() and not (folder / "normalised.parquet").is_file():
+        return None  # made without pyarrow: its part of the combined dataset is wanted now
     return row if row is not None and row.get("trial") == key else None
 
 
@@ -564,14 +578,15 @@ def _run_held(
     """Run the batch's trials into `out`, which this process holds (:func:`hold_folder`)."""
     clear_temporaries(out)
     summary = _Summary(out / "summary.csv", [trial for trial, _, _ in trials], validate)
-    combined = CombinedDataset(out, summary.rows)
+    combined = CombinedDataset(out, summary.rows) if combined_available() else None
     n_done = 0
 
     def finish(index: int, row: dict) -> None:
         nonlocal n_done
         n_done += 1
         summary.add(index, row)
-        combined.append_ready()
+        if combined is not None:
+            combined.append_ready()
         if progress is not None:
             progress(row, n_done, len(trials))
 
@@ -598,10 +613,12 @@ def _run_held(
             for index, _, key, _ in jobs:
                 if summary.rows[index] is None:
                     clear_folder(out / key, keep_complete=True)
-        combined.abort()
+        if combined is not None:
+            combined.abort()
         summary.write()
         clear_temporaries(out)
         raise
-    combined.close()
+    if combined is not None:
+        combined.close()
     summary.write()
     return summary.frame()
