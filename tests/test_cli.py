@@ -687,3 +687,25 @@ def test_values_may_follow_a_space_or_an_equals_sign_and_start_with_a_minus(word
 def test_a_missing_value_is_still_a_usage_error(capsys):
     assert run(["analyze", "walk.csv", "--body-mass", "--cutoff", "6"]) == 2
     assert "--body-mass: expected one argument" in one_error_line(capsys)
+
+
+@pytest.mark.parametrize("report", [[], ["--report"]])
+def test_an_unknown_source_is_one_line_with_or_without_the_report(
+    trial_file, tmp_path, capsys, report
+):
+    out = tmp_path / "out"
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", "--source", "bogus"]
+    assert main([*arguments, *report, "--out", str(out)]) == 2
+    line = one_error_line(capsys)
+    assert line.startswith("error: unknown source 'bogus'; this result has gravity, velocity,")
+    assert not out.exists()
+
+
+def test_the_reports_flags_without_a_report_say_they_change_nothing(trial_file, tmp_path, capsys):
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", "--source", "knee"]
+    assert main([*arguments, "--out", str(tmp_path / "out")]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    assert (
+        "note: --source and --instants shape the report only: without --report they change nothing"
+    ) in printed
+

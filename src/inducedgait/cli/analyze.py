@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from .common import Outcome, analyse_legs, analysed_line, both_legs_default, leg_notes
-from .report import add_report_flags, report_settings
+from .report import add_report_flags, report_flags_checked, report_settings
 
 __all__ = ["HELP", "configure", "run"]
 
@@ -86,6 +86,7 @@ def run(arguments: argparse.Namespace) -> Outcome:
 
     legs, notes = analyse_legs(arguments, analyze)
     results = {side: result for side, (_, result, _) in legs.items()}
+    notes += report_flags_checked(arguments, results)
     lines, folders = [], {}
     for side, result in results.items():
         lines.append(f"{side} leg: {analysed_line(result)}" if side else analysed_line(result))

@@ -13,7 +13,15 @@ from typing import Any
 
 from .common import Outcome, analyse_legs, analysed_line, both_legs_default, leg_notes
 
-__all__ = ["HELP", "add_report_flags", "configure", "percent_list", "report_settings", "run"]
+__all__ = [
+    "HELP",
+    "add_report_flags",
+    "configure",
+    "percent_list",
+    "report_flags_checked",
+    "report_settings",
+    "run",
+]
 
 HELP = "an HTML report: the paper's checks and figures, an animated stick figure"
 DESCRIPTION = (
@@ -131,6 +139,50 @@ def report_settings(arguments: argparse.Namespace) -> dict[str, Any]:
     return {"sources": sources, "percent": percent}
 
 
+def report_flags_checked(arguments: argparse.Namespace, results: dict[str, Any]) -> list[str]:
+    """Check ``--source`` against every leg's analysis, whether or not a report is written.
+
+    One check for every command that takes the flag (``analyze``, ``report``), so that a name
+    the analysis does not have is the same one-line error with or without ``--report``.
+
+    Parameters
+    ----------
+    arguments : argparse.Namespace
+        Parsed by a parser with :func:`add_report_flags` (``report`` absent or True: written).
+    results : dict of str to xarray.Dataset
+        Side (``""`` for one leg) -> its result.
+
+    Returns
+    -------
+    list of str
+        A note where the report's flags were given without a report (they change nothing).
+
+    Raises
+    ------
+    InputError
+        On a source an analysis does not have (:func:`~inducedgait.plots.style.check_sources`).
+
+    Examples
+    --------
+    >>> import xarray as xr
+    >>> result = xr.Dataset(coords={"source": ["gravity", "total"]})
+    >>> given = argparse.Namespace(source=("gravity",), instants=None, report=False)
+    >>> report_flags_checked(given, {"": result})[0][:45]
+    '--source and --instants shape the report only'
+    """
+    from ..plots.style import check_sources
+
+    if arguments.source is not None:
+        for result in results.values():
+            check_sources(result, list(arguments.source))
+    given = arguments.source is not None or arguments.instants is not None
+    if given and not getattr(arguments, "report", True):
+        return [
+            "--source and --instants shape the report only: without --report they change nothing"
+        ]
+    return []
+
+
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add ``--source`` and ``--instants``; without ``--side`` a lab file's both legs.
 
@@ -184,6 +236,7 @@ def run(arguments: argparse.Namespace) -> Outcome:
 
     legs, notes = analyse_legs(arguments, analyze)
     results = {side: result for side, (_, result, _) in legs.items()}
+    report_flags_checked(arguments, results)
     lines = [
         f"{side} leg: {analysed_line(result)}" if side else analysed_line(result)
         for side, result in results.items()
