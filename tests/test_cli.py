@@ -709,3 +709,19 @@ def test_the_reports_flags_without_a_report_say_they_change_nothing(trial_file, 
         "note: --source and --instants shape the report only: without --report they change nothing"
     ) in printed
 
+
+@pytest.mark.parametrize(
+    ("interval", "said"),
+    [
+        (["--start", "1.5", "--end", "0.5"], "--start 1.5 s is after --end 0.5 s"),
+        (["--start", "5"], "the interval from 5 s to the end holds 0 frames"),
+        (["--end", "-1"], "the interval from the start to -1 s holds 0 frames"),
+    ],
+)
+def test_an_empty_interval_says_why_in_words(trial_file, tmp_path, capsys, interval, said):
+    out = tmp_path / "out"
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", *interval, "--out", str(out)]
+    assert main(arguments) == 2
+    line = one_error_line(capsys)
+    assert said in line and "inf" not in line
+    assert not out.exists()

@@ -51,6 +51,7 @@ from ..errors import InputError
 from ..io import read_trial
 from ..io.gaps import find_runs, frame_ranges
 from ..io.model_toml import read_model
+from ..io.table import check_interval, interval_words
 from ..io.trial import Trial
 from . import checks
 from .body_mass import DISAGREEMENT, Weighing, is_static, weigh_static, weigh_walking
@@ -192,6 +193,7 @@ def _interval(trial: Trial, start: float | None, end: float | None) -> Trial:
     """The frames of a trial within [start, end] (s), or all of them."""
     if start is None and end is None:
         return trial
+    check_interval(start, end, trial.time, trial.source)
     first = -np.inf if start is None else start
     last = np.inf if end is None else end
     # The frames first <= time <= last of the increasing times are one run: a slice (a mask
@@ -203,7 +205,7 @@ def _interval(trial: Trial, start: float | None, end: float | None) -> Trial:
     n_kept = max(keep.stop - keep.start, 0)
     if n_kept < 4:
         raise InputError(
-            f"the interval {first:g} … {last:g} s holds {n_kept} frames; the trial runs "
+            f"the interval {interval_words(start, end)} holds {n_kept} frames; the trial runs "
             f"{trial.time[0]:g} … {trial.time[-1]:g} s and an analysis needs at least 4",
             file=trial.source,
         )

@@ -74,7 +74,7 @@ from .sagittal import (
     to_sagittal,
     vertical_axis,
 )
-from .table import trial_from_frame
+from .table import check_interval, trial_from_frame
 from .trial import POINTS, Trial
 
 __all__ = [
@@ -1302,8 +1302,7 @@ def _trim(markers: LabMarkers, start: float | None, end: float | None) -> LabMar
             raise InputError(f"{name} must be a time in s, got {value!r}", file=markers.source)
     low = -np.inf if start is None else float(start)
     high = np.inf if end is None else float(end)
-    if not low < high:
-        raise InputError(f"start ({start} s) must be before end ({end} s)", file=markers.source)
+    check_interval(start, end, time, markers.source)
     # Half a microsecond of slack: times printed with 6 decimals still select their frame.
     keep = np.flatnonzero((time >= low - 5e-7) & (time <= high + 5e-7))
     if keep.size == 0:

@@ -44,7 +44,9 @@ __all__ = [
     "OPTIONAL_COLUMNS",
     "REQUIRED_COLUMNS",
     "available_memory",
+    "check_interval",
     "check_memory",
+    "interval_words",
     "trial_from_frame",
 ]
 
@@ -412,19 +414,77 @@ def _meminfo_available() -> float | None:
     return None
 
 
+def interval_words(start: float | None, end: float | None) -> str:
+    """The interval ``--start``/``--end`` ask for, in words.
+
+    Parameters
+    ----------
+    start, end : float or None
+        Its first and last time; None: from the start, to the end. Units: s.
+
+    Returns
+    -------
+    str
+        ``from 5 s to the end``, ``from the start to 2 s`` or ``1 … 2 s``.
+
+    Examples
+    --------
+    >>> interval_words(5.0, None), interval_words(None, 2.0), interval_words(1.0, 2.0)
+    ('from 5 s to the end', 'from the start to 2 s', '1 … 2 s')
+    """
+    if end is None:
+        return f"from {start:g} s to the end"
+    if start is None:
+        return f"from the start to {end:g} s"
+    return f"{start:g} … {end:g} s"
+
+
+def check_interval(start: float | None, end: float | None, time: np.ndarray, source: str) -> None:
+    """Refuse ``--start`` after ``--end``, naming both and the trial's span.
+
+    Parameters
+    ----------
+    start, end : float or None
+        The interval asked for. Units: s.
+    time : ndarray, shape (n_frames,)
+        The trial's frame times. Units: s.
+    source : str
+        The file, for the message.
+
+    Raises
+    ------
+    InputError
+        If both are given and ``start > end``.
+
+    Examples
+    --------
+    >>> check_interval(1.5, 0.5, np.array([0.0, 4.0]), "walk.csv")
+    Traceback (most recent call last):
+    ...
+    inducedgait.errors.InputError: walk.csv: --start 1.5 s is after --end 0.5 s: ...
+    """
+    if start is not None and end is not None and start > end:
+        raise InputError(
+            f"--start {start:g} s is after --end {end:g} s: the interval would hold no frame "
+            f"(the trial runs {time[0]:g} … {time[-1]:g} s)",
+            file=source,
+        )
+
+
 def _rows(
     time: np.ndarray, start: float | None, end: float | None, source: str
 ) -> tuple[slice, int]:
     """The rows with ``start <= time <= end`` (all without either), and the first one."""
     if start is None and end is None:
         return slice(0, time.size), 0
+    check_interval(start, end, time, source)
     low = -np.inf if start is None else float(start)
     high = np.inf if end is None else float(end)
     # Half a microsecond of slack: times printed with 6 decimals still select their frame.
     keep = np.flatnonzero((time >= low - 5e-7) & (time <= high + 5e-7))
     if keep.size < MIN_FRAMES:
         raise InputError(
-            f"the interval {low:g} … {high:g} s holds {keep.size} frames; the trial runs "
+            f"the interval {interval_words(start, end)} holds {keep.size} frames; the trial runs "
             f"{time[0]:g} … {time[-1]:g} s and an analysis needs at least {MIN_FRAMES}",
             file=source,
         )
