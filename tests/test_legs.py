@@ -151,3 +151,25 @@ def test_a_grounded_run_touching_a_stance_is_its_edge_only_near_it():
     assert_array_equal(state[edge], "swing")
     assert_array_equal(state[(time >= 0.15) & (time < 0.35) & ~edge], "unmeasured")
     assert_array_equal(state[time >= 0.35], "swing")
+
+
+@pytest.mark.parametrize(
+    ("source", "advice"),
+    [
+        ("walk.trc", "give --forces FILE.mot"),
+        ("walk.c3d", "the C3D file needs its force plates"),
+        ("walk.csv", "give grf_*, cop_* or contact with cop_* columns"),
+    ],
+)
+def test_a_trial_without_forces_is_told_how_to_give_them_in_its_formats_terms(source, advice):
+    from inducedgait.analysis.legs import _contact
+    from inducedgait.io.trial import POINTS, Trial
+
+    time = np.arange(5) / 100.0
+    trial = Trial(time, {name: np.zeros((5, 2)) for name in POINTS}, source=source)
+    active, (note,) = _contact(trial, 20.0)
+    assert not active.any()
+    assert note.endswith(
+        f"to analyse those, {advice}"
+        + (" (the OpenSim ground reactions recorded with it)" if source.endswith(".trc") else "")
+    )

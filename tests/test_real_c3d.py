@@ -252,15 +252,19 @@ def test_inverse_on_the_command_line_writes_and_prints_the_comparison(path, tmp_
     out = tmp_path / "out"
     assert main(["inverse", str(path), "--out", str(out)]) == 0
     printed = capsys.readouterr().out
-    assert "ours against the lab's own joint moments over 1 complete stance(s) (82 frames):" in (
-        printed
-    )
-    assert "  ankle: RMS " in printed
-    assert {p.name for p in out.iterdir()} == {
-        "joint_moments.csv",
-        "lab_moments.csv",
-        "lab_comparison.csv",
-    }
+    assert (
+        "right leg: ours against the lab's own joint moments over 1 complete stance(s) (82 "
+        "frames):"
+    ) in printed
+    assert "right leg:   ankle: RMS " in printed
+    # Both legs by default, as analyze and validate (the file has both legs' points and plates).
+    assert {p.name for p in out.iterdir()} == {"right", "left"}
+    for side in ("right", "left"):
+        assert {p.name for p in (out / side).iterdir()} == {
+            "joint_moments.csv",
+            "lab_moments.csv",
+            "lab_comparison.csv",
+        }
 
 
 def test_the_moments_figure_draws_ours_and_the_labs_with_the_comparisons_numbers(result):

@@ -25,6 +25,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, replace
 from functools import cached_property
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -317,10 +318,16 @@ def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[s
         active = trial.grf[:, 1] > contact_threshold
     else:
         active = np.zeros(trial.n_frames, dtype=bool)
+        # What would measure it, in the terms of the file's own format.
+        suffix = Path(str(trial.source)).suffix.lower()
+        give = {
+            ".trc": "give --forces FILE.mot (the OpenSim ground reactions recorded with it)",
+            ".c3d": "the C3D file needs its force plates",
+        }.get(suffix, "give grf_*, cop_* or contact with cop_* columns")
         notes.append(
-            "no force-plate or contact columns: no frame is a measured stance; the foot swings "
-            "where it is off the ground, and is unmeasured (not analysed) where its kinematics "
-            "put it on the ground (give grf_*, cop_* or contact with cop_* to analyse those)"
+            "no force plates or contact: no frame is a measured stance; the foot swings where "
+            "it is off the ground, and is unmeasured (not analysed) where its kinematics put it "
+            f"on the ground; to analyse those, {give}"
         )
     if active.any() and trial.cop is None:
         frame = int(np.argmax(active))

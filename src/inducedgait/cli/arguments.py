@@ -21,6 +21,7 @@ __all__ = [
     "GROUPS",
     "add_options",
     "argument_type",
+    "help_without_default",
     "options_from",
 ]
 
@@ -127,8 +128,8 @@ def _help(option_field: Field) -> str:
     """
     option = option_field.metadata["option"]
     default = DEFAULTS.as_text()[option_field.name]
-    if isinstance(option_field.default, bool):
-        default = ""
+    if isinstance(option_field.default, bool) or "default:" in option.help:
+        default = ""  # a flag, or a sentence that says its default itself
     unit = f" {option.unit}" if option.unit else ""
     if default:
         shown = f" (default {default}{unit})"
@@ -138,6 +139,29 @@ def _help(option_field: Field) -> str:
         shown += f" (the flag alone: {option.const})"
     # argparse formats help with %: a literal percent sign is written twice.
     return (option.help + shown).replace("%", "%%")
+
+
+def help_without_default(name: str) -> str:
+    """An option's help sentence without its default, for a command whose default differs.
+
+    Parameters
+    ----------
+    name : str
+        The option's field name.
+
+    Returns
+    -------
+    str
+        As argparse shows it (``%`` doubled), with the unit where the option has one.
+
+    Examples
+    --------
+    >>> help_without_default("side")
+    'the leg to read from a C3D or TRC file'
+    """
+    option = Options.option(name)
+    unit = f" (in {option.unit})" if option.unit else ""
+    return (option.help + unit).replace("%", "%%")
 
 
 def add_options(parser: argparse.ArgumentParser, command: str) -> None:

@@ -144,9 +144,10 @@ def analysed_line(result: Any) -> str:
 
 #: What ``--side`` says where a command analyses both legs by default.
 BOTH_LEGS_HELP = (
-    "; without --side, a C3D or TRC file with both legs' points and force plates is analysed "
-    "for both legs, each with the other as its contralateral load where that keeps its "
-    "stances (tables in OUT/right/ and OUT/left/, one report of both)"
+    " (default: both legs where there are two, else the right); without --side, a C3D or TRC "
+    "file with both legs' points and force plates is analysed for both legs, each with the "
+    "other as its contralateral load where that keeps its stances (tables in OUT/right/ and "
+    "OUT/left/, one report of both)"
 )
 
 
@@ -168,10 +169,13 @@ def both_legs_default(parser: Any) -> None:
     >>> parser.parse_args([]).side is None
     True
     """
+    from .arguments import help_without_default
+
     parser.set_defaults(side=None)
     for action in parser._actions:  # the one flag's help; argparse has no public accessor
         if action.dest == "side":
-            action.help = (action.help or "") + BOTH_LEGS_HELP
+            # Not "(default right)": without the flag both legs are read where there are two.
+            action.help = help_without_default("side") + BOTH_LEGS_HELP
 
 
 def _has_plates(trial: Any) -> bool:
