@@ -253,8 +253,7 @@ def test_inverse_on_the_command_line_writes_and_prints_the_comparison(path, tmp_
     assert main(["inverse", str(path), "--out", str(out)]) == 0
     printed = capsys.readouterr().out
     assert (
-        "right leg: ours against the lab's own joint moments over 1 complete stance(s) (82 "
-        "frames):"
+        "right leg: ours against the lab's own joint moments over 1 complete stance(s) (82 frames):"
     ) in printed
     assert "right leg:   ankle: RMS " in printed
     # Both legs by default, as analyze and validate (the file has both legs' points and plates).
