@@ -69,6 +69,12 @@ def test_demo_writes_its_tables(tmp_path, capsys):
     assert expected <= written
     printed = capsys.readouterr().out
     assert "synthetic walk" in printed and "contralateral" in printed
+    # Every file written is said: the tables and the page one by one, the figures in one line.
+    figures = {p.stem for p in (tmp_path / "demo").iterdir() if p.suffix in (".png", ".svg")}
+    assert (
+        f"wrote the report's {len(figures)} figures (PNG and SVG) in {tmp_path / 'demo'}/"
+        in printed.splitlines()
+    )
     sources = set(pd.read_csv(tmp_path / "demo" / "power.csv").source)
     assert {"soleus", "gastrocnemius", "contralateral", "total"} <= sources
 
@@ -725,3 +731,11 @@ def test_an_empty_interval_says_why_in_words(trial_file, tmp_path, capsys, inter
     line = one_error_line(capsys)
     assert said in line and "inf" not in line
     assert not out.exists()
+
+
+def test_the_bare_command_prints_its_usage_and_commands(capsys):
+    assert main([]) == 2
+    printed = capsys.readouterr().err
+    assert printed.startswith("usage: inducedgait ")
+    for command in ("analyze", "inverse", "validate", "report", "inspect", "batch", "demo"):
+        assert f"    {command} " in printed

@@ -157,9 +157,10 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
     mode = options.contralateral
     if mode is None:
         notes.append(
-            "no other leg (--contralateral): the HAT carries this leg's load alone, so in double "
-            "support the induced and total accelerations lack the other leg's push; give the "
-            "other leg's file, other-side or half-cycle"
+            "no other leg (--contralateral): the HAT carries this leg's load alone, so the "
+            "induced and total accelerations lack the other leg's load throughout: its push in "
+            "double support, all of the HAT's support while this leg swings; give the other "
+            "leg's file, other-side or half-cycle"
         )
     elif isinstance(mode, HalfCycle):
         external["contralateral"], note, known = other_leg.half_cycle_load(leg)

@@ -217,6 +217,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     2
     """
     words = sys.argv[1:] if argv is None else list(argv)
+    if not words:  # the usage and the commands, not only "required: command"
+        print(_parser().format_help(), end="", file=sys.stderr)
+        return 2
     with _interruptions() as received:
         try:
             arguments = parse_arguments(argv)
@@ -272,15 +275,21 @@ def _run(arguments: argparse.Namespace, command: str) -> int:
         print(displayable(f"note: {note}"))
     for line in outcome.lines:
         print(displayable(line))
+    figures = [path for path in paths if path.suffix in (".png", ".svg")]
     for path in paths:
-        print(displayable(f"wrote {path}"))
+        if path not in figures:
+            print(displayable(f"wrote {path}"))
+    if figures:  # one line for the report's figures, not one per file
+        folder = Path(os.path.commonpath([path.parent for path in figures]))
+        n_figures = len({path.with_suffix("") for path in figures})
+        print(displayable(f"wrote the report's {n_figures} figures (PNG and SVG) in {folder}/"))
     return 0
 
 
 def _write(outcome, out: Path) -> list[Path]:
     """Write a command's report and tables into `out`, all together or none of them.
 
-    Returns the files printed as written, in their place in `out` (the tables, then the page).
+    Returns the files written, in their place in `out` (the tables, the page, its figures).
     """
     from dataclasses import replace
 

@@ -322,7 +322,7 @@ def write_outcome(outcome: Outcome, out: str) -> list[Any]:
     Returns
     -------
     list of Path
-        The files written (the report's page, not its figures).
+        The files written: the tables, the report's page, then its figures.
 
     Raises
     ------
@@ -358,6 +358,7 @@ def write_outcome(outcome: Outcome, out: str) -> list[Any]:
     if report is not None:
         write_files_atomic(report, out)
         paths.append(Path(out) / REPORT_NAME)
+        paths += [Path(out) / name for name in report if name != REPORT_NAME]
     return paths
 
 

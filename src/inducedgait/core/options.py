@@ -620,10 +620,11 @@ class Options:
     contralateral: Any = field(
         default=None,
         metadata=_meta(
-            help="the other leg: its trial table (same frames; its hip force and moment become "
-            "the source 'contralateral'); 'other-side': the other leg of the same C3D or TRC "
-            "file; 'half-cycle': this leg's own, half a gait cycle later; default: none, no "
-            "other leg (the HAT then lacks its load in single support)",
+            help="the other leg: its trial table (the same rate and clock; its hip force and "
+            "moment become the source 'contralateral'); 'other-side': the other leg of the same "
+            "C3D or TRC file; 'half-cycle': this leg's own, half a gait cycle later; default: "
+            "none, no other leg (the HAT then lacks its load throughout: its push in double "
+            "support, all of its support while this leg swings)",
             group="analysis",
             parse=parse_contralateral,
             metavar="OTHER.csv|other-side|half-cycle",
