@@ -211,7 +211,11 @@ def test_a_given_progression_is_used_and_noted():
 @pytest.mark.parametrize(
     ("options", "message"),
     [
-        ({"start": 0.05, "end": 0.02}, "stand.c3d: --start 0.05 s is after --end 0.02 s: the"),
+        (
+            {"start": 0.05, "end": 0.02},
+            "stand.c3d: --start 0.05 s is after --end 0.02 s: the interval would hold no frame "
+            "(the trial runs 0 … 0.07 s)",
+        ),
         ({"start": 1.0}, "stand.c3d: no frame from 1 s; the trial spans 0–0.07 s"),
         ({"start": "0.1"}, "stand.c3d: start must be a time in s, got '0.1'"),
         ({"max_gap": 2.5}, "max_gap must be a whole number of frames >= 0, got 2.5"),
