@@ -145,9 +145,9 @@ def analysed_line(result: Any) -> str:
 #: What ``--side`` says where a command analyses both legs by default.
 BOTH_LEGS_HELP = (
     " (default: both legs where there are two, else the right); without --side, a C3D or TRC "
-    "file with both legs' points and force plates is analysed for both legs, each with the "
-    "other as its contralateral load where that keeps its stances (tables in OUT/right/ and "
-    "OUT/left/, one report of both)"
+    "file with both legs' points and force plates is analysed for both legs (tables in "
+    "OUT/right/ and OUT/left/), each with the other as its contralateral load where that "
+    "keeps its stances, and one report of both"
 )
 
 
