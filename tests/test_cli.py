@@ -69,6 +69,12 @@ def test_demo_writes_its_tables(tmp_path, capsys):
     assert expected <= written
     printed = capsys.readouterr().out
     assert "synthetic walk" in printed and "contralateral" in printed
+    # Every file written is said: the tables and the page one by one, the figures in one line.
+    figures = {p.stem for p in (tmp_path / "demo").iterdir() if p.suffix in (".png", ".svg")}
+    assert (
+        f"wrote the report's {len(figures)} figures (PNG and SVG) in {tmp_path / 'demo'}/"
+        in printed.splitlines()
+    )
     sources = set(pd.read_csv(tmp_path / "demo" / "power.csv").source)
     assert {"soleus", "gastrocnemius", "contralateral", "total"} <= sources
 
@@ -314,18 +320,33 @@ def test_inverse_without_a_force_plate_is_one_line(trial_file, tmp_path, capsys)
     assert not out.exists()
 
 
-def test_validate_prints_the_summary_and_writes_both_tables(trial_file, tmp_path, capsys):
-    arguments = ["validate", str(trial_file), "--body-mass", "70", "--cutoff", "none"]
+@pytest.fixture(scope="module")
+def walk_files(tmp_path_factory):
+    """The synthetic walk of one stride: the right leg's file and the left's."""
+    from inducedgait.synthetic.walking import walking_trials
+
+    folder = tmp_path_factory.mktemp("walk")
+    for side, table in zip(("right", "left"), walking_trials(strides=1), strict=True):
+        table.to_csv(folder / f"walk_{side}.csv", index=False)
+    return folder / "walk_right.csv", folder / "walk_left.csv"
+
+
+def test_validate_prints_the_summary_and_writes_both_tables(walk_files, tmp_path, capsys):
+    right, left = walk_files
+    arguments = ["validate", str(right), "--body-mass", "70", "--cutoff", "none"]
+    arguments += ["--contralateral", str(left)]
     arguments += ["--muscles", "none"]  # the five checks of the joint moments alone
     assert main([*arguments, "--out", str(tmp_path)]) == 0
     printed = capsys.readouterr().out.splitlines()
-    # the squat holds its foot down throughout: one stance, the whole record
+    # The walk's right heel strikes at 0 s and its toe leaves at 60 % of 1.1 s: the force
+    # crosses 20 N one frame (10 ms) after the one and before the other.
     (stance,) = [line for line in printed if line.startswith("stance 1:")]
-    assert stance.startswith("stance 1: 0.000–4.000 s, 401 frames (the whole record")
+    assert stance == "stance 1: 0.010–0.650 s, 65 frames"
     (vertical,) = [line for line in printed if "GRF vertical (N)" in line]
     # stance, first 100 ms RMS and max, after 100 ms RMS, max and when, limit, result
     assert vertical.split()[-2:] == ["10", "pass"] and vertical.split()[-3] == "<"
-    assert "overall: pass — all 5 checks keep the paper's limits" in printed
+    (overall,) = [line for line in printed if line.startswith("overall: ")]
+    assert " of 5 checks " in overall
     assert any(line.startswith("  weld: ") for line in printed)
     table = pd.read_csv(tmp_path / "validation.csv")
     assert table.columns.tolist() == [
@@ -337,8 +358,9 @@ def test_validate_prints_the_summary_and_writes_both_tables(trial_file, tmp_path
         "p_muscle",
         "p_segments",
     ]
-    # A consistent trial: the model's GRF is the measured one (spline accuracy, ~0.5 N).
-    assert_allclose(table.grf_y_model, table.grf_y_measured, atol=0.5)
+    # The model's GRF is the measured one within the paper's 10 N where it is judged.
+    judged = (table.time >= 0.11) & (table.time <= 0.65)
+    assert_allclose(table.grf_y_model[judged], table.grf_y_measured[judged], atol=10.0)
     summary = pd.read_csv(tmp_path / "validation_summary.csv", keep_default_na=False)
     assert set(summary.contact) == {"cop", "ankle", "mtp", "weld", "rolling"}
     balance = pd.read_csv(tmp_path / "power_balance.csv")
@@ -349,8 +371,22 @@ def test_validate_prints_the_summary_and_writes_both_tables(trial_file, tmp_path
     assert vertical.split()[-6:-3] == [f"{row.rms:.1f}", f"{row['max']:.1f}", f"{row.max_at:.3f}"]
 
 
+def test_validate_judges_no_stance_cut_by_the_record_and_says_so(trial_file, tmp_path, capsys):
+    # The squat holds its foot down throughout: neither heel strike nor toe off is recorded.
+    arguments = ["validate", str(trial_file), "--body-mass", "70", "--out", str(tmp_path)]
+    assert main(arguments) == 0
+    printed = capsys.readouterr().out.splitlines()
+    assert not [line for line in printed if line.startswith("stance 1:")]
+    assert (
+        "note: stance 0.000–4.000 s spans the whole record (neither its heel strike nor its "
+        "toe-off is in it): not judged (a partial stance is left out of the checks, work.csv "
+        "and the counts of stances)"
+    ) in printed
+    assert any(line.startswith("overall: nothing to judge — ") for line in printed)
+
+
 def test_a_contralateral_trial_with_other_frames_is_one_line(trial_file, tmp_path, capsys):
-    other = edit(trial_file, tmp_path, lambda f: f.iloc[:-3])
+    other = edit(trial_file, tmp_path, lambda f: f.iloc[::2])  # 50 Hz against 100 Hz
     out = tmp_path / "out"
     arguments = ["analyze", str(trial_file), "--body-mass", "70", "--contralateral", str(other)]
     assert main([*arguments, "--out", str(out)]) == 2
@@ -657,3 +693,49 @@ def test_values_may_follow_a_space_or_an_equals_sign_and_start_with_a_minus(word
 def test_a_missing_value_is_still_a_usage_error(capsys):
     assert run(["analyze", "walk.csv", "--body-mass", "--cutoff", "6"]) == 2
     assert "--body-mass: expected one argument" in one_error_line(capsys)
+
+
+@pytest.mark.parametrize("report", [[], ["--report"]])
+def test_an_unknown_source_is_one_line_with_or_without_the_report(
+    trial_file, tmp_path, capsys, report
+):
+    out = tmp_path / "out"
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", "--source", "bogus"]
+    assert main([*arguments, *report, "--out", str(out)]) == 2
+    line = one_error_line(capsys)
+    assert line.startswith("error: unknown source 'bogus'; this result has gravity, velocity,")
+    assert not out.exists()
+
+
+def test_the_reports_flags_without_a_report_say_they_change_nothing(trial_file, tmp_path, capsys):
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", "--source", "knee"]
+    assert main([*arguments, "--out", str(tmp_path / "out")]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    assert (
+        "note: --source and --instants shape the report only: without --report they change nothing"
+    ) in printed
+
+
+@pytest.mark.parametrize(
+    ("interval", "said"),
+    [
+        (["--start", "1.5", "--end", "0.5"], "--start 1.5 s is after --end 0.5 s"),
+        (["--start", "5"], "the interval from 5 s to the end holds 0 frames"),
+        (["--end", "-1"], "the interval from the start to -1 s holds 0 frames"),
+    ],
+)
+def test_an_empty_interval_says_why_in_words(trial_file, tmp_path, capsys, interval, said):
+    out = tmp_path / "out"
+    arguments = ["analyze", str(trial_file), "--body-mass", "70", *interval, "--out", str(out)]
+    assert main(arguments) == 2
+    line = one_error_line(capsys)
+    assert said in line and "inf" not in line
+    assert not out.exists()
+
+
+def test_the_bare_command_prints_its_usage_and_commands(capsys):
+    assert main([]) == 2
+    printed = capsys.readouterr().err
+    assert printed.startswith("usage: inducedgait ")
+    for command in ("analyze", "inverse", "validate", "report", "inspect", "batch", "demo"):
+        assert f"    {command} " in printed

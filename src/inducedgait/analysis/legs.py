@@ -25,6 +25,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, replace
 from functools import cached_property
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -51,6 +52,7 @@ from ..errors import InputError
 from ..io import read_trial
 from ..io.gaps import find_runs, frame_ranges
 from ..io.model_toml import read_model
+from ..io.table import check_interval, interval_words
 from ..io.trial import Trial
 from . import checks
 from .body_mass import DISAGREEMENT, Weighing, is_static, weigh_static, weigh_walking
@@ -192,6 +194,7 @@ def _interval(trial: Trial, start: float | None, end: float | None) -> Trial:
     """The frames of a trial within [start, end] (s), or all of them."""
     if start is None and end is None:
         return trial
+    check_interval(start, end, trial.time, trial.source)
     first = -np.inf if start is None else start
     last = np.inf if end is None else end
     # The frames first <= time <= last of the increasing times are one run: a slice (a mask
@@ -203,7 +206,7 @@ def _interval(trial: Trial, start: float | None, end: float | None) -> Trial:
     n_kept = max(keep.stop - keep.start, 0)
     if n_kept < 4:
         raise InputError(
-            f"the interval {first:g} … {last:g} s holds {n_kept} frames; the trial runs "
+            f"the interval {interval_words(start, end)} holds {n_kept} frames; the trial runs "
             f"{trial.time[0]:g} … {trial.time[-1]:g} s and an analysis needs at least 4",
             file=trial.source,
         )
@@ -315,10 +318,16 @@ def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[s
         active = trial.grf[:, 1] > contact_threshold
     else:
         active = np.zeros(trial.n_frames, dtype=bool)
+        # What would measure it, in the terms of the file's own format.
+        suffix = Path(str(trial.source)).suffix.lower()
+        give = {
+            ".trc": "give --forces FILE.mot (the OpenSim ground reactions recorded with it)",
+            ".c3d": "the C3D file needs its force plates",
+        }.get(suffix, "give grf_*, cop_* or contact with cop_* columns")
         notes.append(
-            "no force-plate or contact columns: no frame is a measured stance; the foot swings "
-            "where it is off the ground, and is unmeasured (not analysed) where its kinematics "
-            "put it on the ground (give grf_*, cop_* or contact with cop_* to analyse those)"
+            "no force plates or contact: no frame is a measured stance; the foot swings where "
+            "it is off the ground, and is unmeasured (not analysed) where its kinematics put it "
+            f"on the ground; to analyse those, {give}"
         )
     if active.any() and trial.cop is None:
         frame = int(np.argmax(active))

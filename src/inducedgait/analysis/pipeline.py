@@ -24,6 +24,7 @@ from ..core.rigid import FOOT_ERROR, FOOT_WEIGHT, MOVED_WARNING, OTHER_ERROR
 from ..errors import InputError
 from ..results.dataset import analysis_dataset, inverse_dataset, with_uncertainty
 from ..results.muscles import with_muscles
+from ..results.stances import partial_stance_notes
 from . import contralateral as other_leg
 from .checks import check_other_leg
 from .legs import Leg, describe_states, load_trial, prepare_leg
@@ -157,9 +158,10 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
     mode = options.contralateral
     if mode is None:
         notes.append(
-            "no other leg (--contralateral): the HAT carries this leg's load alone, so in double "
-            "support the induced and total accelerations lack the other leg's push; give the "
-            "other leg's file, other-side or half-cycle"
+            "no other leg (--contralateral): the HAT carries this leg's load alone, so the "
+            "induced and total accelerations lack the other leg's load throughout: its push in "
+            "double support, all of the HAT's support while this leg swings; give the other "
+            "leg's file, other-side or half-cycle"
         )
     elif isinstance(mode, HalfCycle):
         external["contralateral"], note, known = other_leg.half_cycle_load(leg)
@@ -169,7 +171,11 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
         other_trial = other_leg.other_leg_trial(mode, trial, options)
         check_other_leg(leg_trial, other_trial)
         # The other leg on this leg's frames (its analysed interval, chosen around this leg's
-        # stances where not given), half a frame of slack for clocks that differ in rounding.
+        # stances where not given); where it has none, its load is unknown.
+        other_trial, known = other_leg.on_frames(other_trial, leg.trial.time)
+        if not known.all():
+            analysed = analysed & known
+            notes.append(other_leg.unknown_note(other_trial, known))
         half = 0.5 * leg.trial.frame_step
         framed = replace(options, start=leg.trial.time[0] - half, end=leg.trial.time[-1] + half)
         other = prepare_leg(other_trial, framed, other_leg.other_leg_model(options.model))
@@ -201,7 +207,9 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
         rolling = np.concatenate([one.held_acceleration(options.contact) for one in legs], axis=1)
     if other is not None:  # its frames are the analysed leg's (checked above)
         analysed = analysed & other.measured
-        said = describe_states(other.trial.time, other.state, other.trial.side or "other")
+        # Where it has no frame of its own, the note above says so.
+        state = np.where(known, other.state, "swing")
+        said = describe_states(other.trial.time, state, other.trial.side or "other")
         if said:
             notes.append(f"the other leg: {said}")
     # 4. The sources: gravity, velocity, the joint moments, the other leg, the muscles.
@@ -300,6 +308,8 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
     if muscles is not None:
         result = with_muscles(result, muscles, potential, [j.name for j in body.joints])
     result.attrs |= {
+        # The stances cut by the record or by frames not analysed, and why (results/stances.py).
+        "notes": [*result.attrs["notes"], *partial_stance_notes(result)],
         "belt_speed": belt,
         "contact_model": options.contact.name,
         "model_kind": options.model_kind,
@@ -566,7 +576,7 @@ def run_inverse(trial: TrialLike, options: Options) -> xr.Dataset:
     if leg.trial.grf is None:
         raise InputError("inverse dynamics needs grf_x, grf_y, cop_x, cop_y", file=leg.trial.source)
     moments, forces, residual = leg.inverse
-    return inverse_dataset(
+    result = inverse_dataset(
         time=leg.trial.time,
         source=leg.trial.source,
         joints=[joint.name for joint in leg.body.joints],
@@ -579,6 +589,8 @@ def run_inverse(trial: TrialLike, options: Options) -> xr.Dataset:
         analysed=leg.measured,
         lab_moments=leg.trial.lab_moments,
     )
+    result.attrs["notes"] = [*result.attrs["notes"], *partial_stance_notes(result)]
+    return result
 
 
 for _function in (analyze, inverse):

@@ -144,9 +144,10 @@ def analysed_line(result: Any) -> str:
 
 #: What ``--side`` says where a command analyses both legs by default.
 BOTH_LEGS_HELP = (
-    "; without --side, a C3D or TRC file with both legs' points and force plates is analysed "
-    "for both legs, each with the other as its contralateral load where that keeps its "
-    "stances (tables in OUT/right/ and OUT/left/, one report of both)"
+    " (default: both legs where there are two, else the right); without --side, a C3D or TRC "
+    "file with both legs' points and force plates is analysed for both legs (tables in "
+    "OUT/right/ and OUT/left/), each with the other as its contralateral load where that "
+    "keeps its stances, and one report of both"
 )
 
 
@@ -168,10 +169,13 @@ def both_legs_default(parser: Any) -> None:
     >>> parser.parse_args([]).side is None
     True
     """
+    from .arguments import help_without_default
+
     parser.set_defaults(side=None)
     for action in parser._actions:  # the one flag's help; argparse has no public accessor
         if action.dest == "side":
-            action.help = (action.help or "") + BOTH_LEGS_HELP
+            # Not "(default right)": without the flag both legs are read where there are two.
+            action.help = help_without_default("side") + BOTH_LEGS_HELP
 
 
 def _has_plates(trial: Any) -> bool:
@@ -318,7 +322,7 @@ def write_outcome(outcome: Outcome, out: str) -> list[Any]:
     Returns
     -------
     list of Path
-        The files written (the report's page, not its figures).
+        The files written: the tables, the report's page, then its figures.
 
     Raises
     ------
@@ -354,6 +358,7 @@ def write_outcome(outcome: Outcome, out: str) -> list[Any]:
     if report is not None:
         write_files_atomic(report, out)
         paths.append(Path(out) / REPORT_NAME)
+        paths += [Path(out) / name for name in report if name != REPORT_NAME]
     return paths
 
 
