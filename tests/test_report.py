@@ -605,3 +605,13 @@ def test_printed_the_report_fits_its_pages_and_no_table_cell_wraps_beyond_two_li
     # now holds the answer, the checks, six figures with their captions, the work table,
     # the trial, its notes and the settings.
     assert 4 <= n_pages <= 10, n_pages
+
+
+def test_settings_give_units_to_numbers_only_and_the_leg_as_a_fact():
+    from inducedgait.report.summary import settings_section
+
+    result = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0, cutoff=None)
+    section = settings_section(result)
+    assert "<th>--cutoff</th><td>none</td>" in section  # not "none Hz"
+    assert "<th>--body-mass</th><td>70 kg</td>" in section
+    assert "<th>--side</th><td>right</td>" in section  # the leg, not "(default)"

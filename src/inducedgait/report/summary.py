@@ -160,14 +160,24 @@ def _settings_rows(result: xr.Dataset) -> str:
         elif text == "":
             value = "not given"
         else:
-            value = readable(text) + (f" {option.unit}" if option.unit else "")
-        if text == defaults[name]:
+            value = readable(text) + (f" {option.unit}" if option.unit and _numeric(text) else "")
+        # The leg is a fact of this result (both legs are analysed without --side), not a choice.
+        if text == defaults[name] and name != "side":
             value += " (default)"
         rows.append(
             f"<tr><th>{html.escape(flag(name))}</th><td>{html.escape(value)}</td>"
             f'<td class="meaning">{html.escape(option.help)}</td></tr>'
         )
     return "".join(rows)
+
+
+def _numeric(text: str) -> bool:
+    """Whether an option's text is a number (or numbers), to which its unit belongs."""
+    try:
+        [float(part) for part in text.replace(",", " ").split()]
+    except ValueError:
+        return False
+    return bool(text.strip())
 
 
 def summary_section(result: xr.Dataset, *, heading: str = "Trial") -> str:
