@@ -244,12 +244,14 @@ def power_figure(result: xr.Dataset, sources: str | Sequence[str] | None = None)
     Examples
     --------
     >>> import inducedgait
-    >>> result = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0)
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)  # one complete stance to judge
+    >>> result = inducedgait.analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
     >>> figure = power_figure(result, ["knee", "gravity"])
     >>> [ax.get_title(loc="left") for ax in figure.axes]
     ['knee moment', 'gravity']
-    >>> [text.get_text() for text in figure.axes[0].texts]
-    ['power check: within 20 W (largest 0.0 W)']
+    >>> [text.get_text() for text in figure.axes[0].texts]  # doctest: +ELLIPSIS
+    ['power check: within 20 W (largest ... W)']
     """
     names = default_power_sources(result) if sources is None else check_sources(result, sources)
     if not names:
