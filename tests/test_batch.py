@@ -675,14 +675,16 @@ def test_report_writes_each_trials_page_and_a_rerun_reuses_it(tmp_path, capsys):
     assert batch_command(parse(*words, "--report", "--validate")) == 0
     for stem in ("squat0", "walk"):
         record = json.loads((out / stem / HASH_FILE).read_text())
-        assert {"report.html", "stick.png", "power.svg", *OUTPUTS} <= set(record["outputs"])
+        assert {"report.html", "stick.png", "power.png", *OUTPUTS} <= set(record["outputs"])
         assert sorted(record["outputs"]) == sorted(
             path.name for path in (out / stem).iterdir() if path.name != HASH_FILE
         )
         page = (out / stem / "report.html").read_text()
         assert "data:image/png;base64" in page
-    # The walk's report has every figure that REPORT_FILES lists (and so _clear removes).
-    assert {name for name in REPORT_FILES} <= {p.name for p in (out / "walk").iterdir()}
+    # The walk's report has every figure that REPORT_FILES lists (and so _clear removes), as
+    # PNG (SVG only with --figure-format, which batch does not take).
+    expected_files = {name for name in REPORT_FILES if not name.endswith(".svg")}
+    assert expected_files <= {p.name for p in (out / "walk").iterdir()}
     expected = analyzed(tmp_path / "expected", walk, "--body-mass", "70", "--report")
     assert {p.name for p in expected.iterdir()} <= {p.name for p in (out / "walk").iterdir()}
     same_files(out / "walk", expected)

@@ -294,7 +294,7 @@ def test_the_report_shows_ours_beside_the_labs_moments(result, tmp_path):
     assert 'id="figure-lab_moments"' in section
     for row in lab_comparison(result).itertuples():
         assert f"<td>{row.joint}</td><td>{row.n_frames}</td><td>{row.rms:.2f}</td>" in section
-    assert (tmp_path / "lab_moments.svg").is_file()
+    assert (tmp_path / "lab_moments.png").is_file()
 
 
 def test_no_low_pass_on_its_markers_is_flagged(path, result):

@@ -23,6 +23,7 @@ from numpy.testing import assert_allclose
 
 import inducedgait
 import inducedgait.report.page as report_module
+import inducedgait.report.render as render_module
 from inducedgait import InputError
 from inducedgait.plots import arrow_scale, source_colors
 from inducedgait.report import animation_data, write_report
@@ -75,23 +76,88 @@ def test_script_and_style_sheet_are_the_package_files_inline(report):
         assert f"<{element}>\n{text}</{element}>" in page, name
 
 
-def test_every_figure_is_embedded_and_written_beside_as_png_and_svg(report):
+def test_every_figure_is_embedded_and_written_beside_as_png(report):
     path, page = report
     files = sorted(p.name for p in path.parent.iterdir())
-    expected = sorted(
-        ["report.html", *(f"{f}.png" for f in FIGURES), *(f"{f}.svg" for f in FIGURES)]
-    )
-    assert files == expected
+    assert files == sorted(["report.html", *(f"{f}.png" for f in FIGURES)])
     for name in FIGURES:
         png = (path.parent / f"{name}.png").read_bytes()
         assert base64.b64encode(png).decode("ascii") in page
         image = matplotlib.image.imread(io.BytesIO(png))
         assert image.shape[0] > 300 and image.shape[1] > 500
         assert float(image[..., :3].std()) > 0.05  # not a blank page
-        root = ElementTree.parse(path.parent / f"{name}.svg").getroot()
-        assert root.tag == "{http://www.w3.org/2000/svg}svg"
         assert f'id="figure-{name}"' in page
+        assert f'<a href="{name}.png">' in page and f"{name}.svg" not in page
     assert page.count('<img alt="') == len(FIGURES)
+
+
+@pytest.mark.parametrize("figure_format", ["svg", "both"])
+def test_svg_on_request_is_the_same_figure_drawn_once_more(result, report, tmp_path, figure_format):
+    path = write_report(result, tmp_path, figure_format=figure_format)
+    page = path.read_text(encoding="utf-8")
+    kinds = ["svg"] if figure_format == "svg" else ["png", "svg"]
+    files = sorted(p.name for p in tmp_path.iterdir())
+    assert files == sorted(["report.html", *(f"{f}.{k}" for f in FIGURES for k in kinds)])
+    for name in FIGURES:
+        svg = (tmp_path / f"{name}.svg").read_bytes()
+        root = ElementTree.fromstring(svg)
+        assert root.tag == "{http://www.w3.org/2000/svg}svg"
+        # the page shows the PNG where there is one, else the vector figure itself
+        shown = (tmp_path / f"{name}.png").read_bytes() if "png" in kinds else svg
+        kind = "png" if "png" in kinds else "svg+xml"
+        assert f"data:image/{kind};base64,{base64.b64encode(shown).decode('ascii')}" in page
+        assert all(f'<a href="{name}.{k}">' in page for k in kinds)
+    if "png" in kinds:  # the same pixels as the default report's
+        for name in FIGURES:
+            png = (tmp_path / f"{name}.png").read_bytes()
+            assert png == (report[0].parent / f"{name}.png").read_bytes()
+    with pytest.raises(InputError, match="figure format must be one of png, svg, both"):
+        write_report(result, tmp_path / "x", figure_format="pdf")
+
+
+def test_the_png_has_the_pixels_of_matplotlibs_own_png():
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(3, 2))
+    figure.subplots().plot([0, 1, 3], [2, 0, 1], label="a line")
+    figure.legend()
+    ours = matplotlib.image.imread(io.BytesIO(render_module.render(figure)["png"]))
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=100)
+    theirs = matplotlib.image.imread(io.BytesIO(buffer.getvalue()))
+    assert ours.shape == (200, 300, 3) and theirs.shape == (200, 300, 4)
+    np.testing.assert_array_equal(ours, theirs[..., :3])
+    assert (theirs[..., 3] == 1).all()  # opaque: nothing is lost without the alpha channel
+
+
+def test_figures_drawn_in_two_processes_are_those_of_one(result, report, tmp_path):
+    path = write_report(result, tmp_path, jobs=2)
+    for name in ["report.html", *(f"{f}.png" for f in FIGURES)]:
+        assert (path.parent / name).read_bytes() == (report[0].parent / name).read_bytes(), name
+
+
+def test_a_worker_that_dies_leaves_its_figures_to_the_caller(monkeypatch):
+    from matplotlib.figure import Figure
+
+    pid = os.getpid()
+
+    def make():
+        if os.getpid() != pid:
+            os._exit(3)  # a worker killed while drawing
+        return Figure(figsize=(2, 1))
+
+    def cannot():
+        raise InputError("no stance to draw")
+
+    def shown(drawn):
+        return [sorted(files) if isinstance(files, dict) else files for files in drawn]
+
+    # the worker draws the 2nd and 4th: what it could not draw comes back as its reason
+    drawn = render_module.render_all([Figure, cannot, Figure, Figure], jobs=2)
+    assert shown(drawn) == [["png"], "no stance to draw", ["png"], ["png"]]
+    # the worker dies at its first figure: this process draws its share too
+    drawn = render_module.render_all([make, make, cannot, make], jobs=2)
+    assert shown(drawn) == [["png"], ["png"], "no stance to draw", ["png"]]
 
 
 def test_embedded_animation_data_has_every_frame(report, result):
@@ -192,15 +258,15 @@ def cheap_figures(monkeypatch, fail_at=None):
     """Stand-ins for the figures and their rendering; rendering fails at call ``fail_at``."""
     calls = []
 
-    def render(figure):
+    def render(figure, formats):
         calls.append(figure)
         if len(calls) == fail_at:
             raise RuntimeError("disk full while rendering")
-        return b"\x89PNG fake", b"<svg/>"
+        return {"png": b"\x89PNG fake"}
 
     for name in ("grf_check_figure", "stick_figure", "power_figure", "grf_figure"):
         monkeypatch.setattr(report_module, name, lambda *args, name=name, **kwargs: name)
-    monkeypatch.setattr(report_module, "_render", render)
+    monkeypatch.setattr(render_module, "render", render)
     return calls
 
 
@@ -254,13 +320,13 @@ def test_no_legend_of_the_reports_figures_covers_a_line(result, tmp_path, monkey
     from .figures import data_under_legends, legends_outside_the_figure
 
     made = []
-    real_render = report_module._render
+    real_render = render_module.render
 
-    def render(figure):
+    def render(figure, formats):
         made.append(figure)
-        return real_render(figure)
+        return real_render(figure, formats)
 
-    monkeypatch.setattr(report_module, "_render", render)
+    monkeypatch.setattr(render_module, "render", render)
     write_report(result, tmp_path)
     assert len(made) == len(FIGURES)
     for figure in made:

@@ -18,12 +18,7 @@ def result():
 
 def test_the_section_shows_every_muscle_with_the_tables_numbers(result):
     text, files = muscles_section(result)
-    assert sorted(files) == [
-        "muscle_hat.png",
-        "muscle_hat.svg",
-        "support_progression.png",
-        "support_progression.svg",
-    ]
+    assert sorted(files) == ["muscle_hat.png", "support_progression.png"]
     for muscle in result.muscle.values:
         assert f"<th>{str(muscle).replace('_', ' ')}</th>" in text
     # One definition: the vasti's row gives muscles.csv's means over the stances, per phase.

@@ -271,22 +271,22 @@ def test_the_report_without_bands_is_as_before(pages):
 def test_the_reports_figures_with_bands_keep_their_legends_off_the_lines(banded, tmp_path):
     from matplotlib.figure import Figure
 
-    import inducedgait.report.page as report_module
+    import inducedgait.report.render as render_module
 
     from .figures import data_under_legends, legends_outside_the_figure
 
     made: list[Figure] = []
-    real_render = report_module._render
+    real_render = render_module.render
 
-    def render(figure):
+    def render(figure, formats):
         made.append(figure)
-        return real_render(figure)
+        return real_render(figure, formats)
 
-    report_module._render = render
+    render_module.render = render
     try:
         write_report(banded, tmp_path)
     finally:
-        report_module._render = real_render
+        render_module.render = real_render
     assert len(made) == 6 + 2  # with the work figure, and the muscles' two (their legends too)
     for figure in made:
         assert data_under_legends(figure) == 0, figure.get_suptitle()
@@ -300,7 +300,7 @@ def test_analyze_with_uncertainty_and_report_writes_the_bands(walk, tmp_path):
     out = tmp_path / "out"
     mass = str(WALKING_BODY_MASS)
     arguments = ["analyze", str(trial), "--body-mass", mass, "--uncertainty", "30"]
-    assert main([*arguments, "--report", "--out", str(out)]) == 0
+    assert main([*arguments, "--report", "--figure-format", "both", "--out", str(out)]) == 0
     page = (out / "report.html").read_text(encoding="utf-8")
     assert '<table class="sensitivity">' in page and "hat_acceleration.png" in page
     assert "sensitivity.csv" in {p.name for p in out.iterdir()}

@@ -343,9 +343,11 @@ def write_outcome(outcome: Outcome, out: str) -> list[Any]:
     if outcome.report is not None:
         # Imported here: plotting loads matplotlib, which no other command needs.
         from ..report.page import REPORT_NAME, report_files
+        from ..report.render import report_jobs
 
         result, settings = outcome.report
-        report = report_files(result, **settings)  # a bad setting fails before any write
+        # A bad setting fails before any write; the figures drawn in parallel (issue 20).
+        report = report_files(result, **settings, jobs=report_jobs())
     paths = []
     if outcome.tables:
         paths += write_tables_atomic(outcome.tables, out)

@@ -1,6 +1,7 @@
 """``inducedgait report``: one self-contained HTML page with the figures of an analysis.
 
-Its flags ``--source`` and ``--instants`` are the report's own settings, not the analysis's:
+Its flags ``--source``, ``--instants`` and ``--figure-format`` are the report's own settings, not
+the analysis's:
 :func:`add_report_flags` adds them to ``report`` and to ``analyze`` (for ``--report``), and
 :func:`report_settings` turns them into :func:`~inducedgait.report.write_report`'s keywords.
 """
@@ -11,6 +12,7 @@ import argparse
 import math
 from typing import Any
 
+from ..core.options import FIGURE_FORMAT, FIGURE_FORMATS
 from .common import Outcome, analyse_legs, analysed_line, both_legs_default, leg_notes
 
 __all__ = ["HELP", "add_report_flags", "configure", "percent_list", "report_settings", "run"]
@@ -18,9 +20,10 @@ __all__ = ["HELP", "add_report_flags", "configure", "percent_list", "report_sett
 HELP = "an HTML report: the paper's checks and figures, an animated stick figure"
 DESCRIPTION = (
     "Write report.html (one self-contained page: open it in any browser) and every figure as "
-    "PNG and SVG: the paper's checks with pass or fail, the stance leg at four instants with "
-    "each source's induced accelerations (the paper's Fig. 1), where each source's power goes "
-    "(Fig. 2), each source's share of the ground reaction force, and an animated stick figure."
+    "PNG (--figure-format for SVG): the paper's checks with pass or fail, the stance leg at "
+    "four instants with each source's induced accelerations (the paper's Fig. 1), where each "
+    "source's power goes (Fig. 2), each source's share of the ground reaction force, and an "
+    "animated stick figure."
 )
 #: The paper's instants, as the flag's default says them.
 _PAPER_INSTANTS = "21,39,48,57"
@@ -72,7 +75,7 @@ def _names(text: str) -> tuple[str, ...]:
 
 
 def add_report_flags(parser: argparse.ArgumentParser) -> None:
-    """Add the report's own flags, ``--source`` and ``--instants``.
+    """Add the report's own flags, ``--source``, ``--instants`` and ``--figure-format``.
 
     Parameters
     ----------
@@ -106,6 +109,14 @@ def add_report_flags(parser: argparse.ArgumentParser) -> None:
         f"{_PAPER_INSTANTS}, the paper's; without a complete cycle in the trial a stance "
         "stands for the paper's 0-61 %%, and the figure says so)",
     )
+    group.add_argument(
+        "--figure-format",
+        choices=FIGURE_FORMATS,
+        default=FIGURE_FORMAT,
+        help="the files of each figure beside the page: png (100 dpi, shown in the page), svg "
+        "(vector, for print and publication; shown in the page instead) or both; each figure "
+        f"is drawn once per file (default {FIGURE_FORMAT})",
+    )
 
 
 def report_settings(arguments: argparse.Namespace) -> dict[str, Any]:
@@ -119,16 +130,16 @@ def report_settings(arguments: argparse.Namespace) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``sources`` and ``percent`` (None where the flag was not given).
+        ``sources`` and ``percent`` (None where the flag was not given), ``figure_format``.
 
     Examples
     --------
-    >>> report_settings(argparse.Namespace(source=("knee",), instants=None))
-    {'sources': ['knee'], 'percent': None}
+    >>> report_settings(argparse.Namespace(source=("knee",), instants=None, figure_format="svg"))
+    {'sources': ['knee'], 'percent': None, 'figure_format': 'svg'}
     """
     sources = None if arguments.source is None else list(arguments.source)
     percent = None if arguments.instants is None else list(arguments.instants)
-    return {"sources": sources, "percent": percent}
+    return {"sources": sources, "percent": percent, "figure_format": arguments.figure_format}
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -178,7 +189,7 @@ def run(arguments: argparse.Namespace) -> Outcome:
     ...     example_trial().to_csv(path, index=False)
     ...     outcome = run(parse_arguments(["report", path, "--body-mass", "70"]))
     >>> outcome.tables, outcome.report[1]
-    ({}, {'sources': None, 'percent': None})
+    ({}, {'sources': None, 'percent': None, 'figure_format': 'png'})
     """
     from ..analysis.pipeline import run as analyze
 

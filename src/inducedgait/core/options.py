@@ -36,6 +36,8 @@ __all__ = [
     "COMMANDS",
     "CONTACT_THRESHOLD_RANGE",
     "DEFAULTS",
+    "FIGURE_FORMAT",
+    "FIGURE_FORMATS",
     "INTERVALS",
     "JOINT_CENTRE_CHOICES",
     "KINEMATICS",
@@ -81,6 +83,12 @@ MIN_SAMPLES = 20
 #: The kinematics an analysis uses (issue 19): the rigid chain fitted to the points, or the
 #: filtered points as measured.
 KINEMATICS = ("rigid", "measured")
+# Issue 20 item 8 (report time): the report's figure files, each figure drawn once per format.
+#: What a report writes of each figure: a PNG (shown in the page), a vector SVG (shown in the
+#: page instead), or both (the page shows the PNG).
+FIGURE_FORMATS = ("png", "svg", "both")
+#: The report's figure files by default: PNG only, each figure drawn once.
+FIGURE_FORMAT = "png"
 
 
 @dataclass(frozen=True, eq=False)

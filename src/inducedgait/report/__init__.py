@@ -8,9 +8,11 @@ acceleration with its bands and the sensitivity table); and an animated stick fi
 (plain JavaScript on a ``<canvas>``) whose arrows show the CoM accelerations of a source chosen
 in a menu. Everything is inside the one file: figures as base64 PNG, the animation's numbers as
 JSON, script and style inline; it opens from disk with no network. Every figure is also written
-beside it as PNG and SVG.
+beside it as PNG (``figure_format="svg"`` or ``"both"`` for the vector SVG).
 
 * :mod:`~inducedgait.report.page`: :func:`write_report`, the page and its files.
+* :mod:`~inducedgait.report.render`: the figures drawn into their files, each once per format,
+  in several processes where asked.
 * :mod:`~inducedgait.report.summary`: the trial, its settings, notes and model; the checks.
 * :mod:`~inducedgait.report.uncertainty`: with ``--uncertainty``, what the bands are and the
   sensitivity table.

@@ -9,20 +9,62 @@ optimisation. Self-contained: :mod:`inducedgait.report.page` calls it once.
 
 from __future__ import annotations
 
-import base64
 import html
+from collections.abc import Callable, Mapping
 
 import numpy as np
 import xarray as xr
 
-from ..errors import InputError
 from ..results.muscles import PHASES, muscles_table
 
-__all__ = ["muscles_section"]
+__all__ = ["muscle_figures", "muscles_section"]
+
+
+def _muscle_names(result: xr.Dataset) -> list[str]:
+    """The result's muscles that are sources of its own."""
+    sources = {str(s) for s in result.source.values}
+    if "muscle" not in result.dims:
+        return []
+    return [str(m) for m in result.muscle.values if str(m) in sources]
+
+
+def muscle_figures(result: xr.Dataset) -> dict[str, Callable]:
+    """The section's figures, still to be made: file stem -> a function that makes it.
+
+    Parameters
+    ----------
+    result : xarray.Dataset
+        From :func:`~inducedgait.analyze`.
+
+    Returns
+    -------
+    dict of str to callable
+        ``support_progression`` and ``muscle_hat``; empty without muscle sources.
+
+    Examples
+    --------
+    >>> from inducedgait import analyze, example_trial
+    >>> muscle_figures(analyze(example_trial(), body_mass=70.0, muscles=None))
+    {}
+    """
+    names = _muscle_names(result)
+    if not names:
+        return {}
+    from ..plots.hat import hat_acceleration_figure
+    from ..plots.muscles import support_progression_figure
+
+    return {
+        "support_progression": lambda: support_progression_figure(result),
+        "muscle_hat": lambda: hat_acceleration_figure(result, names),
+    }
 
 
 def muscles_section(
-    result: xr.Dataset, *, suffix: str = "", heading: str = ""
+    result: xr.Dataset,
+    *,
+    suffix: str = "",
+    heading: str = "",
+    drawn: Mapping[str, dict[str, bytes] | str] | None = None,
 ) -> tuple[str, dict[str, bytes]]:
     """The muscles' section of the report and its files (none without muscles).
 
@@ -34,14 +76,18 @@ def muscles_section(
         Added to each file's stem (``_right``, ``_left`` where a report shows both legs).
     heading : str, default ""
         HTML put first in the section (a leg's heading where a report shows both legs).
+    drawn : mapping, optional
+        The figures of :func:`muscle_figures` drawn, stem -> files (suffix -> bytes) or why
+        not (:func:`~inducedgait.report.render.render_all`); default: drawn here, as PNG.
 
     Returns
     -------
     html : str
         ``<section id="muscles">…</section>``, or ``""`` without muscle sources.
     files : dict of str to bytes
-        ``muscle_hat.png`` and ``.svg`` (each muscle's HAT acceleration over time), and
-        ``support_progression.png`` and ``.svg`` where a whole stance lets that be drawn.
+        ``muscle_hat.png`` (each muscle's HAT acceleration over time), and
+        ``support_progression.png`` where a whole stance lets that be drawn (with ``.svg``
+        where ``drawn`` has them).
 
     Examples
     --------
@@ -49,19 +95,18 @@ def muscles_section(
     >>> from inducedgait.synthetic.walking import WALKING_BODY_MASS, walking_trials
     >>> result = analyze(walking_trials()[0], body_mass=WALKING_BODY_MASS, muscles="lower-limb")
     >>> text, files = muscles_section(result)
-    >>> text.startswith('<section id="muscles">'), sorted(files)[::2]
+    >>> text.startswith('<section id="muscles">'), sorted(files)
     (True, ['muscle_hat.png', 'support_progression.png'])
     """
-    sources = {str(s) for s in result.source.values}
-    names = (
-        [str(m) for m in result.muscle.values if str(m) in sources]
-        if "muscle" in result.dims
-        else []
-    )
+    names = _muscle_names(result)
     if not names:
         return "", {}
-    from ..plots.muscles import support_progression_figure
-    from . import page  # imported here: page imports this module
+    from .page import file_links, image_source  # imported here: page imports this module
+    from .render import render_all
+
+    if drawn is None:
+        makers = muscle_figures(result)
+        drawn = dict(zip(makers, render_all(list(makers.values())), strict=True))
 
     parts = [
         "<p>Each muscle is a source of its own (in every figure and table above, and in "
@@ -72,51 +117,46 @@ def muscles_section(
     ]
     files: dict[str, bytes] = {}
     table = muscles_table(result)
-    try:
-        figure = support_progression_figure(result)
-    except InputError as error:
-        parts.append(f"<p>No bar figure: {html.escape(str(error))}.</p>")
+    bars = drawn["support_progression"]
+    if isinstance(bars, str):
+        parts.append(f"<p>No bar figure: {html.escape(bars)}.</p>")
     else:
-        png, svg = page._render(figure)  # as every figure of the page
-        files = {f"support_progression{suffix}.png": png, f"support_progression{suffix}.svg": svg}
-        data = base64.b64encode(png).decode("ascii")
+        stem = f"support_progression{suffix}"
+        files = {f"{stem}.{kind}": data for kind, data in bars.items()}
         parts.append(
-            f'<figure id="figure-support_progression{suffix}"><img alt="support and progression" '
-            f'src="data:image/png;base64,{data}"><figcaption><b>What each muscle does to the '
+            f'<figure id="figure-{stem}"><img alt="support and progression" '
+            f'src="{image_source(bars)}"><figcaption><b>What each muscle does to the '
             "trunk in each phase of stance.</b> How to read it: a bar above zero in the upper "
             "panel means the muscle supports the trunk (HAT) in that phase, in the lower panel "
             "that it drives it forward; gravity is drawn for scale. The published pattern "
             "(Anderson &amp; Pandy 2003, Neptune et al. 2001, Liu et al. 2006): vasti and "
             "gluteus maximus support the body in early stance, soleus and gastrocnemius in "
             "late stance; soleus drives the trunk forward, gastrocnemius mostly the leg. "
-            f"Files: {_links(f'support_progression{suffix}')}, the numbers in "
+            f"Files: {file_links(stem, bars)}, the numbers in "
             "muscles.csv.</figcaption></figure>"
         )
     if not table.empty:
         parts.append(_phase_table(table, names))
-    from ..plots.hat import hat_acceleration_figure
-
-    png, svg = page._render(hat_acceleration_figure(result, names))
-    files |= {f"muscle_hat{suffix}.png": png, f"muscle_hat{suffix}.svg": svg}
-    parts.append(
-        f'<figure id="figure-muscle_hat{suffix}"><img alt="each muscle\'s trunk acceleration" '
-        f'src="data:image/png;base64,{base64.b64encode(png).decode("ascii")}"><figcaption>'
-        "<b>Each muscle's acceleration of the trunk over time.</b> How to read it: one row per "
-        "muscle, the forward (left) and upward (right) acceleration it gives the trunk's (HAT's) "
-        f"centre of mass; stance shaded. Files: {_links(f'muscle_hat{suffix}')}; every segment in "
-        "induced_accelerations.csv.</figcaption></figure>"
-    )
+    hat = drawn["muscle_hat"]
+    if isinstance(hat, str):
+        parts.append(f"<p>No figure of each muscle's trunk acceleration: {html.escape(hat)}.</p>")
+    else:
+        stem = f"muscle_hat{suffix}"
+        files |= {f"{stem}.{kind}": data for kind, data in hat.items()}
+        parts.append(
+            f'<figure id="figure-{stem}"><img alt="each muscle\'s trunk acceleration" '
+            f'src="{image_source(hat)}"><figcaption>'
+            "<b>Each muscle's acceleration of the trunk over time.</b> How to read it: one row "
+            "per muscle, the forward (left) and upward (right) acceleration it gives the trunk's "
+            f"(HAT's) centre of mass; stance shaded. Files: {file_links(stem, hat)}; every "
+            "segment in induced_accelerations.csv.</figcaption></figure>"
+        )
     parts.append(_force_table(result, names))
     return (
         f'<section id="muscles{suffix}"><h2>Muscles: support and progression per phase of '
         "stance</h2>" + heading + "".join(parts) + "</section>",
         files,
     )
-
-
-def _links(stem: str) -> str:
-    """Links to a figure's PNG and SVG files."""
-    return ", ".join(f'<a href="{stem}.{kind}">{stem}.{kind}</a>' for kind in ("png", "svg"))
 
 
 def _how(result: xr.Dataset) -> str:

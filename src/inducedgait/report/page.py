@@ -1,11 +1,13 @@
 """The report page: its figures rendered and embedded, its sections in order, its files written.
 
-:func:`write_report` renders the figures of :mod:`inducedgait.plots` (each as PNG and SVG) and
-assembles ``report.html``: the trial and the data notes (:mod:`~inducedgait.report.summary`),
-the paper's checks with pass or fail, the stick figures (the paper's Fig. 1), the animated stick
-figure (:mod:`~inducedgait.report.animation`), the power (Fig. 2) and the ground-reaction
-figures, each with a sentence on how to read it, then the settings used and the body model,
-with the style sheet ``report.css`` (a package file, read when a report is written) inline.
+:func:`write_report` renders the figures of :mod:`inducedgait.plots` (each as PNG by default,
+SVG or both on request, each drawn once per file by :mod:`~inducedgait.report.render`, in
+several processes from the command line) and assembles ``report.html``: the trial and the
+data notes (:mod:`~inducedgait.report.summary`), the paper's checks with pass or fail, the
+stick figures (the paper's Fig. 1), the animated stick figure
+(:mod:`~inducedgait.report.animation`), the power (Fig. 2) and the ground-reaction figures,
+each with a sentence on how to read it, then the settings used and the body model, with the
+style sheet ``report.css`` (a package file, read when a report is written) inline.
 A result with bands (``analyze(..., uncertainty=N)``) shows them on Fig. 1 (an ellipse at each
 arrow's tip) and Fig. 2 (shading), each caption saying how to read them, and gains a section
 of its own (:mod:`~inducedgait.report.uncertainty`): what the bands are, the trunk's
@@ -24,7 +26,6 @@ from __future__ import annotations
 
 import base64
 import html
-import io
 import json
 import os
 from collections.abc import Callable, Mapping, Sequence
@@ -37,7 +38,8 @@ import pandas as pd
 import xarray as xr
 from matplotlib.figure import Figure
 
-from ..errors import InducedGaitError, InputError
+from ..core.options import FIGURE_FORMAT
+from ..errors import InputError
 from ..io import LAB_SUFFIXES
 from ..io.writers import write_files_atomic
 from ..plots import (
@@ -57,7 +59,8 @@ from ..results.summary import source_readings, work_table
 from ..results.validation import LIMITS, moment_sources, validation_summary
 from .animation import animation_data, animation_section
 from .answer import answer_section, leg_name
-from .muscles import muscles_section
+from .muscles import muscle_figures, muscles_section
+from .render import figure_formats, render_all
 from .summary import (
     checks_section,
     lab_table,
@@ -72,8 +75,6 @@ __all__ = ["REPORT_NAME", "report_files", "version", "write_report"]
 
 #: The page's file name in the report's folder.
 REPORT_NAME = "report.html"
-#: Resolution of the PNG figures, embedded and beside the report. Units: dots per inch.
-_DPI = 100
 #: The page's style sheet, a file of this package.
 _STYLE_FILE = "report.css"
 #: The sections of figures, key -> heading; the animation comes after the stick figures.
@@ -94,6 +95,12 @@ _REMEDIES = {
     "that the analysis has at analysed frames.",
 }
 _REMEDY = "See the data notes for the frames that are not analysed and the options that change it."
+#: The "settings used" line on the figure files, per figure format.
+_FORMAT_NOTE = {
+    "png": "PNG, 100 dpi (--figure-format svg or both for vector SVG)",
+    "svg": "SVG, vector (shown in the page)",
+    "both": "PNG, 100 dpi (shown in the page), and SVG, vector",
+}
 
 
 @dataclass(frozen=True)
@@ -323,8 +330,10 @@ def report_files(
     *,
     sources: str | Sequence[str] | None = None,
     percent: Sequence[float] | None = None,
+    figure_format: str = FIGURE_FORMAT,
+    jobs: int = 1,
 ) -> dict[str, bytes]:
-    """The report's files, rendered: ``report.html`` last, every figure as PNG and SVG.
+    """The report's files, rendered: ``report.html`` last, every figure as PNG (or SVG, both).
 
     Parameters
     ----------
@@ -335,6 +344,11 @@ def report_files(
         As :func:`write_report`.
     percent : sequence of float, optional
         As :func:`write_report`. Units: %.
+    figure_format : {"png", "svg", "both"}, default "png"
+        As :func:`write_report`.
+    jobs : int, default 1
+        Processes to draw the figures in (:func:`~inducedgait.report.render.render_all`);
+        the files are the same.
 
     Returns
     -------
@@ -353,31 +367,38 @@ def report_files(
     >>> import inducedgait
     >>> result = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0)
     >>> sorted(report_files(result, sources=["knee"]))[-1]
-    'work.svg'
+    'work.png'
     """
+    formats = figure_formats(figure_format)
     legs = [_prepare(side, result, sources, percent) for side, result in _legs(results).items()]
+    # Every figure of the page, the muscles' too, drawn in one go (in `jobs` processes).
+    planned = [
+        (leg, figure) for leg in legs for figure in _figures(leg.result, leg.stick_sources, percent)
+    ]
+    muscles = {leg.side: muscle_figures(leg.result) for leg in legs}
+    makers = [figure.make for _, figure in planned]
+    makers += [make for leg in legs for make in muscles[leg.side].values()]
+    drawn = iter(render_all(makers, formats, jobs=jobs))
     files: dict[str, bytes] = {}
     # section -> side -> its parts, so that each leg's tables and figures stay together
     sections: dict[str, dict[str, list[str]]] = {
         key: {leg.side: [] for leg in legs} for key in _HEADINGS
     }
-    for leg in legs:
+    for leg, figure in planned:
         suffix = f"_{leg.side}" if len(legs) > 1 else ""
-        for figure in _figures(leg.result, leg.stick_sources, percent):
-            stem = f"{figure.stem}{suffix}"
-            title = f"{leg_name(leg.side).capitalize()}: {figure.title}" if suffix else figure.title
-            try:
-                png, svg = _render(figure.make())
-            except InducedGaitError as error:  # the figure's place says why; the rest is drawn
-                sections[figure.section][leg.side].append(
-                    _missing_figure_html(figure, title, error)
-                )
-                continue
-            files[f"{stem}.png"] = png
-            files[f"{stem}.svg"] = svg
+        stem = f"{figure.stem}{suffix}"
+        title = f"{leg_name(leg.side).capitalize()}: {figure.title}" if suffix else figure.title
+        figure_files = next(drawn)
+        if isinstance(figure_files, str):  # the figure's place says why; the rest is drawn
             sections[figure.section][leg.side].append(
-                _figure_html(stem, title, figure.caption, png, SIDE_COLORS.get(leg.side))
+                _missing_figure_html(figure, title, figure_files)
             )
+            continue
+        files |= {f"{stem}.{kind}": data for kind, data in figure_files.items()}
+        sections[figure.section][leg.side].append(
+            _figure_html(stem, title, figure.caption, figure_files, SIDE_COLORS.get(leg.side))
+        )
+    muscles_drawn = {leg.side: {stem: next(drawn) for stem in muscles[leg.side]} for leg in legs}
 
     first = legs[0]
     animation = animation_section(
@@ -389,6 +410,7 @@ def report_files(
         first.stick_sources[0],
     )
     settings = {
+        "figure files": _FORMAT_NOTE[figure_format],
         "stick figures": ", ".join(first.stick_sources),
         "stick figure instants": "; ".join(
             f"{leg_name(leg.side)}: {leg.instants_text}" if leg.side else leg.instants_text
@@ -445,7 +467,10 @@ def report_files(
     for leg in legs:  # issue 21: each leg's muscles, a section of their own
         suffix = f"_{leg.side}" if len(legs) > 1 else ""
         muscles, muscle_files = muscles_section(
-            leg.result, suffix=suffix, heading=_leg_heading(leg, len(legs))
+            leg.result,
+            suffix=suffix,
+            heading=_leg_heading(leg, len(legs)),
+            drawn=muscles_drawn[leg.side],
         )
         if muscles:
             body.append(muscles)
@@ -475,8 +500,10 @@ def write_report(
     *,
     sources: str | Sequence[str] | None = None,
     percent: Sequence[float] | None = None,
+    figure_format: str = FIGURE_FORMAT,
+    jobs: int = 1,
 ) -> Path:
-    """Write ``report.html``, one self-contained page, and every figure as PNG and SVG.
+    """Write ``report.html``, one self-contained page, and every figure as PNG (or SVG, both).
 
     Parameters
     ----------
@@ -493,6 +520,13 @@ def write_report(
     percent : sequence of float, optional
         The stick figures' instants, % of the gait cycle; default the paper's 21, 39, 48 and
         57 % (:func:`~inducedgait.plots.stick.stick_instants`). Units: %.
+    figure_format : {"png", "svg", "both"}, default "png"
+        The files of each figure: ``png`` (100 dpi, shown in the page), ``svg`` (vector,
+        shown in the page instead) or ``both`` (the page shows the PNG). Each figure is drawn
+        once per file.
+    jobs : int, default 1
+        Processes to draw the figures in (``inducedgait analyze --report`` draws in up to
+        four, :func:`~inducedgait.report.render.report_jobs`); the files are the same.
 
     Returns
     -------
@@ -503,12 +537,14 @@ def write_report(
     ------
     InputError
         On an unknown or empty source, an instant outside the trial, a result with no frame
-        analysed, a folder that cannot be created or written (nothing half-written is left
-        behind). A figure that cannot be drawn is a note in its place, not an error.
+        analysed, an unknown figure format, a folder that cannot be created or written
+        (nothing half-written is left behind). A figure that cannot be drawn is a note in its
+        place, not an error.
 
     Notes
     -----
-    The page needs no network: figures are base64 PNG, the animation's numbers JSON
+    The page needs no network: figures are base64 PNG (SVG with ``figure_format="svg"``),
+    the animation's numbers JSON
     (:func:`~inducedgait.report.animation_data`), the script and style inline. Appending
     ``#autoplay`` to its URL starts the animation on load.
 
@@ -521,43 +557,71 @@ def write_report(
     ...     path = write_report(result, folder, sources=["knee"])
     ...     names = sorted(p.name for p in path.parent.iterdir())
     >>> path.name, names[:4]
-    ('report.html', ['grf.png', 'grf.svg', 'grf_check.png', 'grf_check.svg'])
+    ('report.html', ['grf.png', 'grf_check.png', 'power.png', 'report.html'])
     """
     directory = Path(directory)
     if directory.exists() and not directory.is_dir():
         raise InputError("exists and is not a folder", file=str(directory))
-    files = report_files(result, sources=sources, percent=percent)
+    files = report_files(
+        result, sources=sources, percent=percent, figure_format=figure_format, jobs=jobs
+    )
     # The figures, then report.html last: all of them, or none.
     write_files_atomic(files, directory)
     return directory / REPORT_NAME
 
 
-def _render(figure: Figure) -> tuple[bytes, bytes]:
-    """PNG and SVG of a figure; the layout is computed once, for the PNG."""
-    png, svg = io.BytesIO(), io.BytesIO()
-    figure.savefig(png, format="png", dpi=_DPI, metadata={"Software": None})
-    figure.set_layout_engine("none")  # keep the positions the PNG's layout found
-    figure.savefig(svg, format="svg", metadata={"Date": None})
-    return png.getvalue(), svg.getvalue()
+def image_source(files: Mapping[str, bytes]) -> str:
+    """The ``src`` of a figure's image in the page: its PNG, else its SVG, as a data URI.
+
+    Parameters
+    ----------
+    files : mapping of str to bytes
+        Suffix -> bytes, as :func:`~inducedgait.report.render.render` makes them.
+
+    Returns
+    -------
+    str
+        ``data:image/png;base64,…`` or ``data:image/svg+xml;base64,…``.
+
+    Examples
+    --------
+    >>> image_source({"svg": b"<svg/>"})
+    'data:image/svg+xml;base64,PHN2Zy8+'
+    """
+    kind = "png" if "png" in files else "svg"
+    data = base64.b64encode(files[kind]).decode("ascii")
+    return f"data:image/{'png' if kind == 'png' else 'svg+xml'};base64,{data}"
 
 
-def _figure_html(stem: str, title: str, caption: str, png: bytes, color: str | None = None) -> str:
-    data = base64.b64encode(png).decode("ascii")
+def file_links(stem: str, files: Mapping[str, bytes]) -> str:
+    """Links to a figure's files beside the page, e.g. ``stick.png`` (and ``stick.svg``).
+
+    Examples
+    --------
+    >>> file_links("stick", {"png": b""})
+    '<a href="stick.png">stick.png</a>'
+    """
+    return ", ".join(f'<a href="{stem}.{kind}">{stem}.{kind}</a>' for kind in files)
+
+
+def _figure_html(
+    stem: str, title: str, caption: str, files: Mapping[str, bytes], color: str | None = None
+) -> str:
     style = f' style="color:{color}"' if color else ""
     return (
         f'<figure id="figure-{stem}"><img alt="{html.escape(title)}" '
-        f'src="data:image/png;base64,{data}">'
+        f'src="{image_source(files)}">'
         f"<figcaption><b{style}>{html.escape(title)}.</b> {html.escape(caption)} "
-        f'Files: <a href="{stem}.png">{stem}.png</a>, <a href="{stem}.svg">{stem}.svg</a>.'
+        f"Files: {file_links(stem, files)}."
         "</figcaption></figure>"
     )
 
 
-def _missing_figure_html(figure: _PlannedFigure, title: str, error: InducedGaitError) -> str:
+def _missing_figure_html(figure: _PlannedFigure, title: str, why: str) -> str:
     """A note in a figure's place: that it could not be drawn, why, and what to change."""
     return (
         f'<figure id="figure-{figure.stem}" class="missing"><p class="note"><b>'
-        f"{html.escape(title)}: not drawn.</b> {html.escape(readable(str(error)))}. "
+        f"{html.escape(title)}: not drawn.</b> {html.escape(readable(why))}. "
         f"{html.escape(_REMEDIES.get(figure.stem, _REMEDY))} The tables are written "
         "all the same.</p></figure>"
     )

@@ -46,7 +46,7 @@ __all__ = [
 #: The file written last in a trial's folder: its hash, outputs and summary row (JSON).
 HASH_FILE = ".inducedgait-hash"
 #: What :func:`~inducedgait.report.write_report` may write: the page and each figure's PNG and
-#: SVG.
+#: SVG (``figure_format="both"``; a batch writes the PNG alone).
 REPORT_FILES = (
     "report.html",
     *(
@@ -80,9 +80,9 @@ OUTPUT_FILES = (
     "normalised.parquet",
 )
 #: Bump when the outputs change for the same inputs, so that old folders are redone.
-_OUTPUT_FORMAT = (
-    6  # 6: the report's work figure (issue 20), the muscles' tables and figures (issue 21)
-)
+#: 6: the report's work figure (issue 20), the muscles' tables and figures (issue 21);
+#: 7: the report's figures as PNG alone by default (issue 20 item 8).
+_OUTPUT_FORMAT = 7
 
 
 def file_hash(path: Path | None) -> str | None:

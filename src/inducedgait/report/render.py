@@ -1,0 +1,255 @@
+"""The report's figures drawn into their files: each figure once per format, in parallel.
+
+Drawing the figures is most of a report's time (matplotlib lays out and draws every tick label
+and title glyph by glyph), so each figure is drawn once for each file asked of it and no more:
+by default a PNG alone (:data:`~inducedgait.core.options.FIGURE_FORMAT`), the vector SVG on
+request (``--figure-format svg`` or ``both``). The PNG is written by Pillow from the drawn
+pixels: RGB where the figure is opaque (every figure of the report is), at zlib's fastest
+level, the same pixels as ``savefig(format="png", dpi=100)`` in about half the encoding time
+and a smaller file.
+
+:func:`render_all` draws a list of figures, in ``jobs`` processes where that is more than one:
+the figures are shared out among forked copies of this process (each makes and draws its
+share from the results it already holds, nothing is sent to it), and each sends its files
+back through a pipe. A worker that fails for any reason (a fault, a signal, no fork on this
+system) leaves its share to be drawn here, as with one process, so that the outcome, an
+error included, is that of one process.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import pickle
+import signal
+import warnings
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from ..core.options import FIGURE_FORMAT, FIGURE_FORMATS
+from ..errors import InducedGaitError, InputError
+
+__all__ = ["DPI", "figure_formats", "render", "render_all", "report_jobs"]
+
+#: Resolution of the PNG figures, embedded and beside the report. Units: dots per inch.
+DPI = 100
+#: zlib's level for the PNG files: its fastest, whose RGB files are smaller than matplotlib's
+#: RGBA ones at level 6.
+_PNG_LEVEL = 1
+#: The most processes a report draws its figures in (a report has 5 to 16 figures).
+MAX_JOBS = 4
+
+#: A figure drawn: file suffix -> bytes; or the message why it could not be drawn.
+Drawn = dict[str, bytes] | str
+
+
+def figure_formats(figure_format: str = FIGURE_FORMAT) -> tuple[str, ...]:
+    """The files a report writes of each figure, by their suffixes.
+
+    Parameters
+    ----------
+    figure_format : {"png", "svg", "both"}, default "png"
+        One of :data:`~inducedgait.core.options.FIGURE_FORMATS`.
+
+    Returns
+    -------
+    tuple of str
+        ``("png",)``, ``("svg",)`` or ``("png", "svg")``; the first is shown in the page.
+
+    Raises
+    ------
+    InputError
+        On another format.
+
+    Examples
+    --------
+    >>> figure_formats("both")
+    ('png', 'svg')
+    """
+    if figure_format not in FIGURE_FORMATS:
+        raise InputError(
+            f"figure format must be one of {', '.join(FIGURE_FORMATS)}, got {figure_format!r}"
+        )
+    return ("png", "svg") if figure_format == "both" else (figure_format,)
+
+
+def render(figure, formats: Sequence[str] = ("png",)) -> dict[str, bytes]:
+    """A figure's files, each format drawn once; the layout of the first kept for the others.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        A figure of :mod:`inducedgait.plots`.
+    formats : sequence of {"png", "svg"}, default ("png",)
+        The files to make.
+
+    Returns
+    -------
+    dict of str to bytes
+        Suffix -> the file's bytes: PNG at :data:`DPI` dots per inch, SVG without a date (the
+        same figure, the same bytes).
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> figure = Figure(figsize=(2, 1))
+    >>> files = render(figure, ("png", "svg"))
+    >>> files["png"][:4], files["svg"].startswith(b"<?xml")
+    (b'\\x89PNG', True)
+    """
+    files = {}
+    for kind in formats:
+        if kind == "png":
+            files[kind] = _png(figure)
+        else:
+            buffer = io.BytesIO()
+            figure.savefig(buffer, format="svg", metadata={"Date": None})
+            files[kind] = buffer.getvalue()
+        figure.set_layout_engine("none")  # the next format keeps the positions found
+    return files
+
+
+def _png(figure) -> bytes:
+    """The figure drawn at :data:`DPI`, as PNG: the pixels of ``savefig(format="png")``."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    figure.set_dpi(DPI)
+    canvas = FigureCanvasAgg(figure)
+    canvas.draw()
+    pixels = np.asarray(canvas.buffer_rgba())
+    opaque = bool((pixels[..., 3] == 255).all())
+    image = Image.fromarray(np.ascontiguousarray(pixels[..., :3]) if opaque else pixels)
+    buffer = io.BytesIO()
+    image.save(buffer, format="png", compress_level=_PNG_LEVEL, dpi=(DPI, DPI))
+    return buffer.getvalue()
+
+
+def _drawn(make: Callable, formats: Sequence[str]) -> Drawn:
+    """One figure made and drawn; where it cannot be drawn, the message why."""
+    try:
+        return render(make(), formats)
+    except InducedGaitError as error:  # its place in the page says why; the rest is drawn
+        return str(error)
+
+
+def report_jobs() -> int:
+    """How many processes a report from the command line draws its figures in.
+
+    Returns
+    -------
+    int
+        The processors this process may run on, at most :data:`MAX_JOBS`; 1 where the
+        system cannot fork.
+
+    Examples
+    --------
+    >>> 1 <= report_jobs() <= MAX_JOBS
+    True
+    """
+    if not hasattr(os, "fork") or not hasattr(os, "sched_getaffinity"):
+        return 1
+    return max(1, min(MAX_JOBS, len(os.sched_getaffinity(0))))
+
+
+def render_all(
+    makers: Sequence[Callable], formats: Sequence[str] = ("png",), *, jobs: int = 1
+) -> list[Drawn]:
+    """Make and draw figures, in ``jobs`` processes: the same as one, only sooner.
+
+    Parameters
+    ----------
+    makers : sequence of callable
+        Each makes one figure (raising :class:`~inducedgait.errors.InducedGaitError` where it
+        cannot).
+    formats : sequence of {"png", "svg"}, default ("png",)
+        The files of each figure.
+    jobs : int, default 1
+        Processes to draw in: this one and ``jobs - 1`` forked copies of it, each drawing
+        every ``jobs``-th figure.
+
+    Returns
+    -------
+    list
+        Per maker, in order: its files (suffix -> bytes, as :func:`render`) or the message
+        why it could not be drawn.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> drawn = render_all([lambda: Figure(figsize=(2, 1))] * 3, jobs=2)
+    >>> [sorted(files) for files in drawn]
+    [['png'], ['png'], ['png']]
+    """
+    jobs = max(1, min(jobs, len(makers)))
+    if jobs == 1 or not hasattr(os, "fork"):
+        return [_drawn(make, formats) for make in makers]
+    shares = [list(range(worker, len(makers), jobs)) for worker in range(jobs)]
+    workers = [_fork(makers, share, formats) for share in shares[1:]]
+    drawn: dict[int, Drawn] = {}
+    try:
+        for index in shares[0]:
+            drawn[index] = _drawn(makers[index], formats)
+        for share, worker in zip(shares[1:], workers, strict=True):
+            answer = worker.collect() if worker is not None else None
+            for index in share:  # a worker that failed leaves its share to this process
+                drawn[index] = answer[index] if answer else _drawn(makers[index], formats)
+    finally:
+        for worker in workers:
+            if worker is not None:
+                worker.stop()
+    return [drawn[index] for index in range(len(makers))]
+
+
+class _Worker:
+    """A forked copy of this process drawing its share: its pid and the pipe to read."""
+
+    def __init__(self, pid: int, pipe: int) -> None:
+        self.pid: int | None = pid
+        self.pipe: int | None = pipe
+
+    def collect(self) -> dict[int, Drawn] | None:
+        """What it drew, or None where it failed; it is reaped either way."""
+        pipe, self.pipe = os.fdopen(self.pipe, "rb"), None
+        with pipe:
+            data = pipe.read()
+        _, status = os.waitpid(self.pid, 0)
+        self.pid = None
+        return pickle.loads(data) if status == 0 and data else None
+
+    def stop(self) -> None:
+        """End it where it still runs (after an error here) and reap it."""
+        if self.pipe is not None:
+            os.close(self.pipe)
+            self.pipe = None
+        if self.pid is not None:
+            os.kill(self.pid, signal.SIGKILL)
+            os.waitpid(self.pid, 0)
+            self.pid = None
+
+
+def _fork(makers, share, formats) -> _Worker | None:
+    """A forked copy of this process drawing ``share``; None where it cannot be forked."""
+    read, write = os.pipe()
+    try:
+        with warnings.catch_warnings():  # Python 3.12+ warns of a fork with threads about
+            warnings.simplefilter("ignore", DeprecationWarning)
+            pid = os.fork()
+    except OSError:
+        os.close(read)
+        os.close(write)
+        return None
+    if pid:
+        os.close(write)
+        return _Worker(pid, read)
+    # The copy: draw its share, send it, and leave without running any of the caller's code.
+    status = 1
+    try:
+        os.close(read)  # a Ctrl-C (KeyboardInterrupt) ends it below; the caller says so
+        answer = pickle.dumps({index: _drawn(makers[index], formats) for index in share})
+        with os.fdopen(write, "wb") as pipe:
+            pipe.write(answer)
+        status = 0
+    finally:
+        os._exit(status)
