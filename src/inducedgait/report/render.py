@@ -167,7 +167,7 @@ def render_all(
         The files of each figure.
     jobs : int, default 1
         Processes to draw in: this one and ``jobs - 1`` forked copies of it, each drawing
-        every ``jobs``-th figure.
+        every ``jobs``-th figure (this one the last, smallest share).
 
     Returns
     -------
@@ -185,13 +185,14 @@ def render_all(
     jobs = max(1, min(jobs, len(makers)))
     if jobs == 1 or not hasattr(os, "fork"):
         return [_drawn(make, formats) for make in makers]
-    shares = [list(range(worker, len(makers), jobs)) for worker in range(jobs)]
-    workers = [_fork(makers, share, formats) for share in shares[1:]]
+    # Every jobs-th figure to each; this process, which writes the page after, the smallest share.
+    *others, own = [list(range(worker, len(makers), jobs)) for worker in range(jobs)]
+    workers = [_fork(makers, share, formats) for share in others]
     drawn: dict[int, Drawn] = {}
     try:
-        for index in shares[0]:
+        for index in own:
             drawn[index] = _drawn(makers[index], formats)
-        for share, worker in zip(shares[1:], workers, strict=True):
+        for share, worker in zip(others, workers, strict=True):
             answer = worker.collect() if worker is not None else None
             for index in share:  # a worker that failed leaves its share to this process
                 drawn[index] = answer[index] if answer else _drawn(makers[index], formats)
