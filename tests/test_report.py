@@ -159,6 +159,17 @@ def test_a_worker_that_dies_leaves_its_figures_to_the_caller(monkeypatch):
     drawn = render_module.render_all([make, make, cannot, make], jobs=2)
     assert shown(drawn) == [["png"], ["png"], "no stance to draw", ["png"]]
 
+    def stuck():
+        if os.getpid() != pid:
+            time.sleep(600)  # a worker that never answers
+        return Figure(figsize=(2, 1))
+
+    monkeypatch.setattr(render_module, "_LATE", 0.5)
+    started = time.monotonic()
+    drawn = render_module.render_all([stuck, stuck], jobs=2)
+    assert shown(drawn) == [["png"], ["png"]]
+    assert time.monotonic() - started < 30.0  # ended, not waited for
+
 
 def test_embedded_animation_data_has_every_frame(report, result):
     _, page = report

@@ -12,8 +12,8 @@ and a smaller file.
 the figures are shared out among forked copies of this process (each makes and draws its
 share from the results it already holds, nothing is sent to it), and each sends its files
 back through a pipe. A worker that fails for any reason (a fault, a signal, no fork on this
-system) leaves its share to be drawn here, as with one process, so that the outcome, an
-error included, is that of one process.
+system, no answer long after this process drew its own share) leaves its share to be drawn
+here, as with one process, so that the outcome, an error included, is that of one process.
 """
 
 from __future__ import annotations
@@ -21,7 +21,9 @@ from __future__ import annotations
 import io
 import os
 import pickle
+import select
 import signal
+import time
 import warnings
 from collections.abc import Callable, Sequence
 
@@ -39,6 +41,9 @@ DPI = 100
 _PNG_LEVEL = 1
 #: The most processes a report draws its figures in (a report has 5 to 16 figures).
 MAX_JOBS = 4
+#: A worker not done this long (or ten times this process's own share) after this process
+#: finished its share is taken as stuck: ended, its share drawn here. Units: s.
+_LATE = 60.0
 
 #: A figure drawn: file suffix -> bytes; or the message why it could not be drawn.
 Drawn = dict[str, bytes] | str
@@ -190,10 +195,13 @@ def render_all(
     workers = [_fork(makers, share, formats) for share in others]
     drawn: dict[int, Drawn] = {}
     try:
+        started = time.monotonic()
         for index in own:
             drawn[index] = _drawn(makers[index], formats)
+        # A worker draws a share like this one's: ten times as long means it is stuck.
+        deadline = time.monotonic() + max(_LATE, 10 * (time.monotonic() - started))
         for share, worker in zip(others, workers, strict=True):
-            answer = worker.collect() if worker is not None else None
+            answer = worker.collect(deadline) if worker is not None else None
             for index in share:  # a worker that failed leaves its share to this process
                 drawn[index] = answer[index] if answer else _drawn(makers[index], formats)
     finally:
@@ -210,13 +218,27 @@ class _Worker:
         self.pid: int | None = pid
         self.pipe: int | None = pipe
 
-    def collect(self) -> dict[int, Drawn] | None:
-        """What it drew, or None where it failed; it is reaped either way."""
-        pipe, self.pipe = os.fdopen(self.pipe, "rb"), None
-        with pipe:
-            data = pipe.read()
+    def collect(self, deadline: float) -> dict[int, Drawn] | None:
+        """What it drew, or None where it failed or is not done by ``deadline`` (monotonic s).
+
+        A worker that is late (stuck, say, on a lock that another thread held when it was
+        forked) is ended; either way it is reaped.
+        """
+        chunks = []
+        while True:
+            wait = deadline - time.monotonic()
+            if wait <= 0 or not select.select([self.pipe], [], [], wait)[0]:
+                self.stop()
+                return None
+            chunk = os.read(self.pipe, 1 << 20)
+            if not chunk:
+                break
+            chunks.append(chunk)
+        os.close(self.pipe)
+        self.pipe = None
         _, status = os.waitpid(self.pid, 0)
         self.pid = None
+        data = b"".join(chunks)
         return pickle.loads(data) if status == 0 and data else None
 
     def stop(self) -> None:
