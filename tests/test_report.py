@@ -152,10 +152,18 @@ def test_a_worker_that_dies_leaves_its_figures_to_the_caller(monkeypatch):
     def shown(drawn):
         return [sorted(files) if isinstance(files, dict) else files for files in drawn]
 
-    # the worker draws the 1st and 3rd: what it could not draw comes back as its reason
-    drawn = render_module.render_all([Figure, Figure, cannot, Figure], jobs=2)
-    assert shown(drawn) == [["png"], ["png"], "no stance to draw", ["png"]]
-    # the worker dies at its first figure: this process draws its share too
+    # whichever process draws a figure, it comes back in its place; what cannot be drawn as
+    # the reason why
+    drawn = render_module.render_all([Figure, Figure, cannot, Figure, Figure, cannot], jobs=3)
+    assert shown(drawn) == [
+        ["png"],
+        ["png"],
+        "no stance to draw",
+        ["png"],
+        ["png"],
+        "no stance to draw",
+    ]
+    # the worker dies at its first figure: this process draws that one too
     drawn = render_module.render_all([make, make, cannot, make], jobs=2)
     assert shown(drawn) == [["png"], ["png"], "no stance to draw", ["png"]]
 

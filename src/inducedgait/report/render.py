@@ -9,11 +9,12 @@ level, the same pixels as ``savefig(format="png", dpi=100)`` in about half the e
 and a smaller file.
 
 :func:`render_all` draws a list of figures, in ``jobs`` processes where that is more than one:
-the figures are shared out among forked copies of this process (each makes and draws its
-share from the results it already holds, nothing is sent to it), and each sends its files
-back through a pipe. A worker that fails for any reason (a fault, a signal, no fork on this
-system, no answer long after this process drew its own share) leaves its share to be drawn
-here, as with one process, so that the outcome, an error included, is that of one process.
+forked copies of this process and this one each take the next figure not yet taken (each
+makes and draws it from the results it already holds; nothing is sent to a worker), and each
+worker sends its files back through a pipe. A worker that fails for any reason (a fault, a
+signal, no fork on this system, no answer long after the last figure was taken) leaves what it
+took to be drawn here, as with one process, so that the outcome, an error included, is that of
+one process.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ import os
 import pickle
 import select
 import signal
+import struct
 import time
 import warnings
 from collections.abc import Callable, Sequence
@@ -41,6 +43,8 @@ DPI = 100
 _PNG_LEVEL = 1
 #: The most processes a report draws its figures in (a report has 5 to 16 figures).
 MAX_JOBS = 4
+#: A figure's number in the queue of :func:`render_all`.
+_TOKEN = struct.Struct("<I")
 #: A worker not done this long (or ten times this process's own share) after this process
 #: finished its share is taken as stuck: ended, its share drawn here. Units: s.
 _LATE = 60.0
@@ -171,8 +175,8 @@ def render_all(
     formats : sequence of {"png", "svg"}, default ("png",)
         The files of each figure.
     jobs : int, default 1
-        Processes to draw in: this one and ``jobs - 1`` forked copies of it, each drawing
-        every ``jobs``-th figure (this one the last, smallest share).
+        Processes to draw in: this one and ``jobs - 1`` forked copies of it, each taking the
+        next figure not yet taken until none is left.
 
     Returns
     -------
@@ -190,25 +194,39 @@ def render_all(
     jobs = max(1, min(jobs, len(makers)))
     if jobs == 1 or not hasattr(os, "fork"):
         return [_drawn(make, formats) for make in makers]
-    # Every jobs-th figure to each; this process, which writes the page after, the smallest share.
-    *others, own = [list(range(worker, len(makers), jobs)) for worker in range(jobs)]
-    workers = [_fork(makers, share, formats) for share in others]
+    # The figures' numbers in a pipe that every process takes the next one from, so that none
+    # waits for another that drew the heavier figures (the power figure is five of the others).
+    queue, fill = os.pipe()
+    os.write(fill, b"".join(_TOKEN.pack(index) for index in range(len(makers))))
+    os.close(fill)
+    workers: list[_Worker] = []
     drawn: dict[int, Drawn] = {}
     try:
+        workers = [worker for _ in range(jobs - 1) if (worker := _fork(makers, queue, formats))]
         started = time.monotonic()
-        for index in own:
-            drawn[index] = _drawn(makers[index], formats)
-        # A worker draws a share like this one's: ten times as long means it is stuck.
+        drawn |= _draw_queued(makers, queue, formats)
+        # The workers are each at their last figure: ten times this long means one is stuck.
         deadline = time.monotonic() + max(_LATE, 10 * (time.monotonic() - started))
-        for share, worker in zip(others, workers, strict=True):
-            answer = worker.collect(deadline) if worker is not None else None
-            for index in share:  # a worker that failed leaves its share to this process
-                drawn[index] = answer[index] if answer else _drawn(makers[index], formats)
-    finally:
         for worker in workers:
-            if worker is not None:
-                worker.stop()
+            drawn |= worker.collect(deadline) or {}
+        for index in set(range(len(makers))) - set(drawn):  # a worker's that failed
+            drawn[index] = _drawn(makers[index], formats)
+    finally:
+        os.close(queue)
+        for worker in workers:
+            worker.stop()
     return [drawn[index] for index in range(len(makers))]
+
+
+def _draw_queued(makers, queue: int, formats) -> dict[int, Drawn]:
+    """Draw the figures whose numbers this process takes from ``queue``, until it is empty."""
+    drawn = {}
+    # A read takes one whole token: all were written before the first read, and a pipe's
+    # reads do not interleave.
+    while token := os.read(queue, _TOKEN.size):
+        (index,) = _TOKEN.unpack(token)
+        drawn[index] = _drawn(makers[index], formats)
+    return drawn
 
 
 class _Worker:
@@ -252,8 +270,8 @@ class _Worker:
             self.pid = None
 
 
-def _fork(makers, share, formats) -> _Worker | None:
-    """A forked copy of this process drawing ``share``; None where it cannot be forked."""
+def _fork(makers, queue: int, formats) -> _Worker | None:
+    """A forked copy of this process drawing from ``queue``; None where it cannot be forked."""
     read, write = os.pipe()
     try:
         with warnings.catch_warnings():  # Python 3.12+ warns of a fork with threads about
@@ -270,7 +288,7 @@ def _fork(makers, share, formats) -> _Worker | None:
     status = 1
     try:
         os.close(read)  # a Ctrl-C (KeyboardInterrupt) ends it below; the caller says so
-        answer = pickle.dumps({index: _drawn(makers[index], formats) for index in share})
+        answer = pickle.dumps(_draw_queued(makers, queue, formats))
         with os.fdopen(write, "wb") as pipe:
             pipe.write(answer)
         status = 0
