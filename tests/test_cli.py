@@ -72,7 +72,7 @@ def test_demo_writes_its_tables(tmp_path, capsys):
     # Every file written is said: the tables and the page one by one, the figures in one line.
     figures = {p.stem for p in (tmp_path / "demo").iterdir() if p.suffix in (".png", ".svg")}
     assert (
-        f"wrote the report's {len(figures)} figures (PNG and SVG) in {tmp_path / 'demo'}/"
+        f"wrote the report's {len(figures)} figures (PNG) in {tmp_path / 'demo'}/"
         in printed.splitlines()
     )
     sources = set(pd.read_csv(tmp_path / "demo" / "power.csv").source)

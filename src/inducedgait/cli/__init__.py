@@ -282,7 +282,8 @@ def _run(arguments: argparse.Namespace, command: str) -> int:
     if figures:  # one line for the report's figures, not one per file
         folder = Path(os.path.commonpath([path.parent for path in figures]))
         n_figures = len({path.with_suffix("") for path in figures})
-        print(displayable(f"wrote the report's {n_figures} figures (PNG and SVG) in {folder}/"))
+        kinds = " and ".join(sorted({path.suffix[1:].upper() for path in figures}))
+        print(displayable(f"wrote the report's {n_figures} figures ({kinds}) in {folder}/"))
     return 0
 
 
