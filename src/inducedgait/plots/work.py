@@ -53,7 +53,10 @@ def work_figure(result: xr.Dataset, work: pd.DataFrame | None = None) -> Figure:
     Examples
     --------
     >>> import inducedgait
-    >>> figure = work_figure(inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0))
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)  # one complete stance
+    >>> result = inducedgait.analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
+    >>> figure = work_figure(result)
     >>> [ax.get_title(loc="left") for ax in figure.axes]
     ['stance 1, whole', 'stance 1, push-off']
     """
