@@ -365,7 +365,9 @@ def report_files(
     Examples
     --------
     >>> import inducedgait
-    >>> result = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0)
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)  # one complete stance
+    >>> result = inducedgait.analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
     >>> sorted(report_files(result, sources=["knee"]))[-1]
     'work.png'
     """
@@ -552,12 +554,14 @@ def write_report(
     --------
     >>> import tempfile
     >>> import inducedgait
-    >>> result = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0)
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)  # one complete stance
+    >>> result = inducedgait.analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
     >>> with tempfile.TemporaryDirectory() as folder:
     ...     path = write_report(result, folder, sources=["knee"])
     ...     names = sorted(p.name for p in path.parent.iterdir())
     >>> path.name, names[:4]
-    ('report.html', ['grf.png', 'grf_check.png', 'power.png', 'report.html'])
+    ('report.html', ['grf.png', 'grf_check.png', 'muscle_hat.png', 'power.png'])
     """
     directory = Path(directory)
     if directory.exists() and not directory.is_dir():

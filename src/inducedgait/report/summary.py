@@ -320,9 +320,11 @@ def checks_section(result: xr.Dataset) -> str:
     Examples
     --------
     >>> import inducedgait
-    >>> result = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0)
-    >>> checks_section(result).startswith('<div class="checks"><p class="verdict pass">')
-    True
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)  # one complete stance
+    >>> result = inducedgait.analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
+    >>> checks_section(result)[:70]  # the ankle's power check misses in the forefoot rocker
+    '<div class="checks"><p class="verdict fail"><b>Fail:</b> 1 of 7 checks'
     """
     if "total" not in result.source.values or not stance_frames(result):
         return ""
@@ -461,7 +463,9 @@ def work_html(result: xr.Dataset, work: pd.DataFrame) -> str:
     --------
     >>> import inducedgait
     >>> from inducedgait.results.summary import work_table
-    >>> result = inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0)
+    >>> from inducedgait.synthetic.walking import walking_trials
+    >>> right, left = walking_trials(strides=1)  # one complete stance
+    >>> result = inducedgait.analyze(right, body_mass=70.0, contralateral=left, cutoff=None)
     >>> page = work_html(result, work_table(result))
     >>> page.startswith("<p>Stance 1"), '<table class="work">' in page
     (True, True)
