@@ -180,3 +180,37 @@ def test_each_walking_trial_with_plates_and_a_recognisable_set_is_analysed(name,
     path = _path(name)
     assert main(["validate", str(path), "--side", "right", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "validation.csv").exists()
+
+
+def test_every_note_numbers_frames_as_the_file_does():
+    """The plates' note and the analysis' note name the same frames by the same numbers.
+
+    In ``ADemo1_rewrite_c3d_pc_float.c3d`` (200 Hz, header first frame 1) the left foot steps
+    onto the right foot's plate before the right's toe-off: the reader's plate note and the
+    analysis' note on the frames left out both give them, and frame ``n`` is at ``(n − 1) / 200``.
+    """
+    import re
+
+    import ezc3d
+
+    from inducedgait import analyze
+
+    path = _path("others/ADemo1_rewrite_c3d_pc_float.c3d")
+    first = int(
+        ezc3d.c3d(str(path), extract_forceplat_data=False)["header"]["points"]["first_frame"]
+    )
+    notes = " ".join(analyze(path, side="right").attrs["notes"])
+    on_plate = re.search(
+        r"both feet on the plate \(CoP between them\) in frames (\d+)–(\d+)", notes
+    )
+    shared = re.search(
+        r"frames where the right foot is shared \(both feet are on one force plate: "
+        r"frames (\d+)–(\d+); ([\d.]+)–([\d.]+) s\)",
+        notes,
+    )
+    assert on_plate is not None and shared is not None
+    assert on_plate.groups() == shared.groups()[:2]
+    # ezc3d's first frame 0 is the header's 1: frame n at (n − 1) / 200 s.
+    assert first == 0
+    number, seconds = int(shared.group(1)), float(shared.group(3))
+    assert seconds == pytest.approx((number - 1) / 200)

@@ -323,9 +323,10 @@ def test_gaps_are_filled_by_spline_and_noted(walk):
     # still ankle and a smoothly moving hip) is filled to well within 1 mm.
     assert_allclose(trial.points["knee"][160:164], truth.markers["RKNE"][160:164, :2], atol=1e-3)
     note = next(n for n in trial.notes if n.startswith("filled marker gaps"))
-    assert "RANK frames 97–102" in note
-    assert "RKNE frames 160–163" in note
-    assert "LTOE frames 48–51" in note  # the other foot's zeros, filled too
+    # Frame numbers as the file counts them: its header's first frame is 1.
+    assert "RANK frames 98–103" in note
+    assert "RKNE frames 161–164" in note
+    assert "LTOE frames 49–52" in note  # the other foot's zeros, filled too
 
 
 def test_a_long_gap_is_trimmed_off_and_the_note_says_why(tmp_path):
@@ -335,8 +336,9 @@ def test_a_long_gap_is_trimmed_off_and_the_note_says_why(tmp_path):
     # Frames 0–96 and 103–199 are equally long (97 frames): the earlier is kept.
     assert_allclose(trial.time[[0, -1]], truth.time[[0, 96]], atol=1e-12)
     assert_allclose(trial.points["ankle"], truth.markers["RANK"][:97, :2], atol=1e-6)
-    note = next(n for n in trial.notes if n.startswith("trimmed to frames 0–96 (0–0.96 s), "))
-    assert "RANK a gap of 6 frames, frames 97–102 (0.97–1.02 s)" in note
+    # Frame numbers as the file counts them (from 1): indices 0–96 are frames 1–97.
+    note = next(n for n in trial.notes if n.startswith("trimmed to frames 1–97 (0–0.96 s), "))
+    assert "RANK a gap of 6 frames, frames 98–103 (0.97–1.02 s)" in note
     assert "--start/--end choose another interval" in note
 
 
@@ -347,10 +349,10 @@ def test_unfillable_gaps_in_a_given_interval_are_one_error_naming_them_all(tmp_p
         read_c3d(path, max_gap=3, start=0.5, end=1.8)
     message = str(caught.value)
     assert message == (
-        f"{path}: frame 97: needed markers are missing where a spline cannot fill them (gaps "
+        f"{path}: frame 98: needed markers are missing where a spline cannot fill them (gaps "
         "at the start or end, or longer than max_gap = 3): RANK a gap of 6 frames, frames "
-        "97–102 (0.97–1.02 s); RKNE a gap of 4 frames, frames 160–163 (1.6–1.63 s); the longest "
-        "interval with every needed marker is frames 103–159 (1.03–1.59 s): --start 1.03 --end "
+        "98–103 (0.97–1.02 s); RKNE a gap of 4 frames, frames 161–164 (1.6–1.63 s); the longest "
+        "interval with every needed marker is frames 104–160 (1.03–1.59 s): --start 1.03 --end "
         "1.59"
     )
     assert "\n" not in message
@@ -376,7 +378,7 @@ def test_start_and_end_trim_the_trial(walk):
     trial = read_c3d(path, start=0.5, end=1.5)
     assert_allclose(trial.time[[0, -1]], [0.5, 1.5], atol=1e-9)
     assert_allclose(trial.points["mtp"], truth.markers["RTOE"][50:151, :2], atol=1e-6)
-    assert "trimmed to frames 50–150 (0.5–1.5 s)" in trial.notes
+    assert "trimmed to frames 51–151 (0.5–1.5 s)" in trial.notes  # the file counts from 1
 
 
 def test_harrington_hip_from_the_pelvis_markers(tmp_path):
@@ -462,7 +464,10 @@ def test_a_labs_clock_subject_and_events_are_read(tmp_path):
     assert (trial.body_mass, trial.height) == (pytest.approx(70.5), pytest.approx(1.712))
     assert_allclose(trial.events["foot_strike"], [0.9], atol=1e-9)
     assert_allclose(trial.events["foot_off"], [1.6], atol=1e-9)
-    assert "times on the file's clock: its first frame (50) is at 0.5 s" in trial.notes
+    assert (
+        "times on the file's clock: its first frame, number 51 (the header's, counted from 1 as "
+        "capture software shows it), is at 0.5 s"
+    ) in trial.notes
     assert (
         "the file's gait events (EVENT, s): right foot strike 0.9; right foot off 1.6; left foot "
         "strike none; left foot off 1.1"

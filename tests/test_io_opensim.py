@@ -178,8 +178,8 @@ def test_trc_errors_each_in_one_line(tmp_path):
     word = lines[:7] + [lines[7].replace("250.00000", "abc", 1)] + lines[8:]
     assert trc_error(tmp_path, text="".join(word)).startswith("TRC line 8: not a number (")
     dropped = lines[:8] + [lines[8].replace("0.020", "0.030", 1)] + lines[9:]
-    assert trc_error(tmp_path, text="".join(dropped)) == (
-        "frame 2: TRC Time 0.03 s is not at DataRate 100 Hz (expected 0.02 s): a dropped frame?"
+    assert trc_error(tmp_path, text="".join(dropped)) == (  # its Frame# (from 1)
+        "frame 3: TRC Time 0.03 s is not at DataRate 100 Hz (expected 0.02 s): a dropped frame?"
     )
 
 
@@ -443,7 +443,7 @@ def test_the_trc_gap_is_filled(tmp_path):
     trial = read_trc_trial(trc, forces=mot)
     # Frames 40–43 of the knee (= hip/ankle midpoint, smooth in stance): spline error < 1 mm.
     assert_allclose(trial.points["knee"][40:44], body(time)["RKNE"][40:44, :2], atol=1e-3)
-    assert any("RKNE frames 40–43" in n for n in trial.notes)
+    assert any("RKNE frames 41–44" in n for n in trial.notes)  # the TRC's Frame# from 1
 
 
 def test_trc_is_a_trial_reader(tmp_path):

@@ -66,9 +66,12 @@ def result(path):
 
 
 def test_times_are_on_the_files_clock(trial):
-    # Header first frame 341 at 100 Hz: the file's clock starts at 3.41 s, 255 frames.
+    # Header first frame 342 (ezc3d's 341, from 0) at 100 Hz: the clock starts at 3.41 s.
     assert_allclose(trial.time[[0, -1]], [3.41, 5.95], atol=1e-9)
-    assert "times on the file's clock: its first frame (341) is at 3.41 s" in trial.notes
+    assert (
+        "times on the file's clock: its first frame, number 342 (the header's, counted from 1 "
+        "as capture software shows it), is at 3.41 s"
+    ) in trial.notes
 
 
 def test_the_files_own_stance_is_selected_by_its_event_times(path):

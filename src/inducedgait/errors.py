@@ -19,7 +19,8 @@ class InducedGaitError(Exception):
     file, column : str, optional
         Where: the file and the trial-table column concerned.
     frame : int, optional
-        The frame index (0-based) concerned.
+        The frame concerned, as the file numbers it (a C3D's frame number, a TRC's
+        ``Frame#``, a table's data row from 0).
     key : str, optional
         The model-file key concerned, e.g. ``segments.foot.mass``.
 
@@ -67,7 +68,8 @@ class InputError(InducedGaitError, ValueError):
     file, column : str, optional
         The file and column concerned.
     frame : int, optional
-        The frame index (0-based) concerned.
+        The frame concerned, as the file numbers it (a C3D's frame number, a TRC's
+        ``Frame#``, a table's data row from 0).
     key : str, optional
         The model-file key concerned.
 
@@ -88,7 +90,8 @@ class ModelError(InputError):
     file, column : str, optional
         The file and column concerned.
     frame : int, optional
-        The frame index (0-based) concerned.
+        The frame concerned, as the file numbers it (a C3D's frame number, a TRC's
+        ``Frame#``, a table's data row from 0).
     key : str, optional
         The model-file key concerned.
 
@@ -109,7 +112,8 @@ class SolveError(InducedGaitError):
     file, column : str, optional
         The file and column concerned.
     frame : int, optional
-        The frame index (0-based) concerned.
+        The frame concerned, as the file numbers it (a C3D's frame number, a TRC's
+        ``Frame#``, a table's data row from 0).
     key : str, optional
         The model-file key concerned.
 

@@ -171,20 +171,22 @@ NOISE_RATIO = 1.5
 _SEGMENT_NAMES = {name: f"{name} ({a} → {b})" for name, (a, b) in ONE_LEG_POINTS.items()}
 
 
-def frame_list(frames: np.ndarray, *, limit: int = 4) -> str:
+def frame_list(frames: np.ndarray, *, limit: int = 4, offset: int = 0) -> str:
     """Name frames for a message: runs as ranges, the first few, and how many in all.
 
     Parameters
     ----------
     frames : ndarray of bool or int
-        A mask over the frames, or frame indices (0-based).
+        A mask over the frames, or frame indices (0-based; ``offset`` numbers them).
     limit : int, default 4
         How many runs to show.
+    offset : int, default 0
+        The file's number of frame 0 (:attr:`~inducedgait.io.trial.Trial.first_frame`).
 
     Returns
     -------
     str
-        E.g. ``"frames 3–7, 12"`` or ``"frame 4"``.
+        E.g. ``"frames 3–7, 12"`` or ``"frame 4"``, numbered as the file numbers them.
 
     Examples
     --------
@@ -200,6 +202,7 @@ def frame_list(frames: np.ndarray, *, limit: int = 4) -> str:
     breaks = np.flatnonzero(np.diff(indices) > 1)
     starts = np.r_[indices[0], indices[breaks + 1]]
     ends = np.r_[indices[breaks], indices[-1]]
+    starts, ends = starts + offset, ends + offset
     runs = [f"{a}" if a == b else f"{a}–{b}" for a, b in zip(starts, ends, strict=True)]
     shown = ", ".join(runs[:limit])
     if len(runs) > limit:
@@ -368,7 +371,7 @@ def _check_bounds(trial: Trial) -> None:
         beyond = np.abs(values) > limit  # NaN (an undefined CoP) compares False
         if not beyond.any():
             continue
-        i_frame = int(np.argmax(beyond))
+        i_frame = trial.first_frame + int(np.argmax(beyond))
         extreme = float(np.nanmax(np.abs(values)))
         what = {
             "m": "no lab is that large",
@@ -380,7 +383,8 @@ def _check_bounds(trial: Trial) -> None:
             typical = float(np.nanmedian(np.abs(values)))
             hint = _unit_hint(typical, (0.0, 3.0), "m")
         raise InputError(
-            f"{extreme:.4g} {unit} in {frame_list(beyond)}, beyond ±{limit:g} {unit}: {what}; "
+            f"{extreme:.4g} {unit} in {frame_list(beyond, offset=trial.first_frame)}, "
+            f"beyond ±{limit:g} {unit}: {what}; "
             f"correct or cut those frames (--start, --end){hint}",
             file=trial.source,
             column=column,
@@ -525,7 +529,9 @@ def _handle_spikes(trial: Trial, repair: bool) -> tuple[Trial, dict[str, np.ndar
         clean[point] = _bridged(values, spikes) if spikes.any() else values
         if spikes.any():
             size = float(np.max(np.hypot(*(values - clean[point])[spikes].T)))
-            notes.append(_spike_note(f"{point}_x, {point}_y", size, "m", spikes, repair))
+            notes.append(
+                _spike_note(f"{point}_x, {point}_y", size, "m", spikes, repair, trial.first_frame)
+            )
             if repair:
                 points[point] = np.ascontiguousarray(clean[point])
     grf = trial.grf
@@ -534,7 +540,7 @@ def _handle_spikes(trial: Trial, repair: bool) -> tuple[Trial, dict[str, np.ndar
         if spikes.any():
             bridged = _bridged(grf, spikes)
             size = float(np.max(np.abs(grf - bridged)[spikes]))
-            notes.append(_spike_note("grf_x, grf_y", size, "N", spikes, repair))
+            notes.append(_spike_note("grf_x, grf_y", size, "N", spikes, repair, trial.first_frame))
             if repair:
                 grf = np.ascontiguousarray(bridged)
     if repair and notes:
@@ -542,7 +548,9 @@ def _handle_spikes(trial: Trial, repair: bool) -> tuple[Trial, dict[str, np.ndar
     return trial, clean, notes
 
 
-def _spike_note(columns: str, size: float, unit: str, spikes: np.ndarray, repair: bool) -> str:
+def _spike_note(
+    columns: str, size: float, unit: str, spikes: np.ndarray, repair: bool, offset: int
+) -> str:
     done = (
         "replaced by straight lines between their neighbours (--repair-spikes)"
         if repair
@@ -550,7 +558,7 @@ def _spike_note(columns: str, size: float, unit: str, spikes: np.ndarray, repair
     )
     return (
         f"warning: columns {columns}: isolated spike(s) of up to {size:.3g} {unit} in "
-        f"{frame_list(spikes)}, {done}"
+        f"{frame_list(spikes, offset=offset)}, {done}"
     )
 
 
@@ -581,13 +589,14 @@ def _check_jumps(trial: Trial, clean: dict[str, np.ndarray]) -> None:
             i = int(np.argmax(fast))
             distance = np.hypot(*move[i])
             raise InputError(
-                f"the {point} moves {distance:.3g} m between frames {i} and {i + 1} "
+                f"the {point} moves {distance:.3g} m between frames {trial.first_frame + i} "
+                f"and {trial.first_frame + i + 1} "
                 f"({distance / step[i]:.3g} m/s; {int(fast.sum())} such jump(s)); no body "
                 f"part moves faster than {MAX_SPEED:g} m/s: a marker swapped or relabelled, or "
                 "a coordinate frame changed? correct it, or cut those frames (--start, --end)",
                 file=trial.source,
                 column=f"{point}_x",
-                frame=i + 1,
+                frame=trial.first_frame + i + 1,
             )
 
 
@@ -604,12 +613,13 @@ def _check_geometry(trial: Trial, lengths: dict[str, np.ndarray]) -> None:
             proximal, distal = ONE_LEG_POINTS[name]
             raise InputError(
                 f"segment {_SEGMENT_NAMES[name]} is {float(length[short].min()):.3g} m long in "
-                f"{frame_list(short)} (median {median:.3g} m): {proximal} and {distal} "
+                f"{frame_list(short, offset=trial.first_frame)} (median {median:.3g} m): "
+                f"{proximal} and {distal} "
                 "coincide there; each segment needs two distinct points in every frame (a "
                 "copied column? cut those frames with --start, --end)",
                 file=trial.source,
                 column=f"{distal}_x",
-                frame=int(np.argmax(short)),
+                frame=trial.first_frame + int(np.argmax(short)),
             )
 
 
@@ -752,7 +762,8 @@ def _check_forces(trial: Trial, findings: _Findings) -> None:
     down = vertical < MIN_VERTICAL_FORCE
     if down.any():
         findings.add(
-            f"column grf_y: below {MIN_VERTICAL_FORCE:g} N in {frame_list(down)} (down to "
+            f"column grf_y: below {MIN_VERTICAL_FORCE:g} N in "
+            f"{frame_list(down, offset=trial.first_frame)} (down to "
             f"{float(vertical.min()):.4g} N): the force on the plate rather than on the foot? "
             "the table needs the force of the ground on the foot, up: negate grf_x and grf_y"
         )
@@ -784,7 +795,8 @@ def _check_forces(trial: Trial, findings: _Findings) -> None:
         findings.add(
             f"columns cop_x, cop_y: the centre of pressure lies more than {COP_REACH:g} m from "
             f"the foot (ankle to mtp) in {int(outside.sum())} of the {int(loaded.sum())} loaded "
-            f"frames ({frame_list(frames)}; up to {float(away.max()):.4g} m away): it must be "
+            f"frames ({frame_list(frames, offset=trial.first_frame)}; up to "
+            f"{float(away.max()):.4g} m away): it must be "
             f"in metres, in the points' frame, under this foot{hint}"
         )
 

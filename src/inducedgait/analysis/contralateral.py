@@ -172,10 +172,14 @@ def on_frames(other: Trial, time: np.ndarray) -> tuple[Trial, np.ndarray]:
     if known.all() and other.n_frames == time.size:
         return other, known
     kept = np.flatnonzero(inside)
-    changes: dict[str, Any] = {"time": np.asarray(time, dtype=float)}
+    changes: dict[str, Any] = {
+        "time": np.asarray(time, dtype=float),
+        # This leg's frames, numbered as its file numbers them.
+        "first_frame": other.first_frame + int(np.rint((time[0] - other.time[0]) / step)),
+    }
     for item in dataclasses.fields(other):
         value = getattr(other, item.name)
-        if item.name in ("time", "events"):  # events are times, not frames
+        if item.name in ("time", "events", "first_frame"):  # events are times, not frames
             continue
         if isinstance(value, np.ndarray) and value.shape[:1] == (other.n_frames,):
             changes[item.name] = _on_frames(value[kept], item.name, index, time.size)
@@ -213,7 +217,8 @@ def unknown_note(other: Trial, known: np.ndarray) -> str:
     spans = ", ".join(f"{other.time[a]:.6g}–{other.time[b]:.6g} s" for a, b in runs)
     return (
         f"the other leg ({other.source}) has no frame of its own in {int((~known).sum())} "
-        f"frames of this leg's (frames {frame_ranges(runs)}; {spans}; its record does not "
+        f"frames of this leg's (frames {frame_ranges(runs, offset=other.first_frame)}; {spans}; "
+        "its record does not "
         "cover them): its load on the HAT is unknown there, so they are not analysed (NaN)"
     )
 

@@ -216,6 +216,7 @@ def _interval(trial: Trial, start: float | None, end: float | None) -> Trial:
 
     return replace(
         trial,
+        first_frame=trial.first_frame + keep.start,
         time=trial.time[keep],
         points={name: values[keep] for name, values in trial.points.items()},
         grf=cut(trial.grf),
@@ -330,7 +331,7 @@ def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[s
             f"on the ground; to analyse those, {give}"
         )
     if active.any() and trial.cop is None:
-        frame = int(np.argmax(active))
+        frame = trial.first_frame + int(np.argmax(active))
         raise InputError(
             "the foot has ground contact but the table has no centre of pressure",
             file=trial.source,
@@ -340,7 +341,7 @@ def _contact(trial: Trial, contact_threshold: float) -> tuple[np.ndarray, list[s
     if trial.cop is not None:
         missing = active & ~(np.isfinite(trial.cop[:, 0]) & np.isfinite(trial.cop[:, 1]))
         if missing.any():
-            frame = int(np.argmax(missing))
+            frame = trial.first_frame + int(np.argmax(missing))
             raise InputError(
                 "the foot has ground contact but no finite centre of pressure",
                 file=trial.source,
@@ -683,7 +684,7 @@ def prepare_leg(trial: Trial, options: Options, model: Any = None) -> Leg:
     # Judged over the cycles whose every frame is analysed (a hole in a stance is none).
     notes += checks.check_body_weight(trial, active, body, checked, state=state)
     notes = checks.refuse_findings(notes, options, trial.source, span=span)
-    said = describe_states(trial.time, state, trial.side or "analysed")
+    said = describe_states(trial.time, state, trial.side or "analysed", trial.first_frame)
     if said:
         notes.append(said)
     if events is not None:
@@ -900,7 +901,7 @@ def contact_states(
     return state
 
 
-def describe_states(time: np.ndarray, state: np.ndarray, foot: str) -> str:
+def describe_states(time: np.ndarray, state: np.ndarray, foot: str, first_frame: int = 0) -> str:
     """The note on the frames that are not analysed, by state: how many, where and why.
 
     Parameters
@@ -911,6 +912,8 @@ def describe_states(time: np.ndarray, state: np.ndarray, foot: str) -> str:
         The contact states (:func:`contact_states`).
     foot : str
         Whose, for the note (``"right"``, ``"left"``, ``"other leg's"``).
+    first_frame : int, default 0
+        The file's number of frame 0 (:attr:`~inducedgait.io.trial.Trial.first_frame`).
 
     Returns
     -------
@@ -932,7 +935,7 @@ def describe_states(time: np.ndarray, state: np.ndarray, foot: str) -> str:
             more = f", … ({len(runs) - 4} more)" if len(runs) > 4 else ""
             parts.append(
                 f"{int(flags.sum())} frames where the {foot} foot is {name} ({reason}: "
-                f"frames {frame_ranges(runs)}; {spans}{more})"
+                f"frames {frame_ranges(runs, offset=first_frame)}; {spans}{more})"
             )
     if not parts:
         return ""

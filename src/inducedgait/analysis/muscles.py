@@ -241,7 +241,7 @@ def muscle_moments_of(
                     "muscle force is not a finite number",
                     file=leg.trial.source,
                     column=muscle.force,
-                    frame=int(np.argmax(bad)),
+                    frame=leg.trial.first_frame + int(np.argmax(bad)),
                 )
         elif moments is None:
             how = "takes a share of" if muscle.share is not None else "is optimised to share"
@@ -259,7 +259,7 @@ def muscle_moments_of(
                 raise InputError(
                     f"muscle {muscle.name}'s moment arm at the {joint} is 0",
                     file=leg.trial.source,
-                    frame=int(np.argmax(arm == 0)),
+                    frame=leg.trial.first_frame + int(np.argmax(arm == 0)),
                 )
             force = muscle.share[1] * moments[:, names.index(joint)] / arm
         if muscle.path is None:
@@ -276,7 +276,15 @@ def muscle_moments_of(
         )
     if optimised and not per_unit:
         forces[:, optimised], reserves = _optimised(
-            arms, max_force, moments, by_muscle, optimised, names, (reserve, exponent), notes
+            arms,
+            max_force,
+            moments,
+            by_muscle,
+            optimised,
+            names,
+            (reserve, exponent),
+            notes,
+            first_frame=leg.trial.first_frame,
         )
     by_muscle = {
         muscle.name: by_muscle.get(muscle.name, arms[:, :, i] * forces[:, i, None])
@@ -328,10 +336,13 @@ def _optimised(
     names: tuple[str, ...],
     costs: tuple[float, float],
     notes: list[str],
+    *,
+    first_frame: int = 0,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Forces of the optimised muscles and the reserves, where the moments are known.
 
-    ``costs`` are the reserves' reference moment (N m) and the muscles' exponent.
+    ``costs`` are the reserves' reference moment (N m) and the muscles' exponent;
+    ``first_frame`` the file's number of frame 0, for the notes.
     """
     reserve, exponent = costs
     spanned = sorted({j for j in range(len(names)) if np.any(arms[:, j, optimised] != 0)})
@@ -355,8 +366,8 @@ def _optimised(
         if unsolved.size:
             notes.append(
                 f"warning: static optimisation did not reach its tolerance on {unsolved.size} "
-                f"frames (first: frame {unsolved[0]}); their forces are its last iterate, the "
-                "reserves take what they leave of the moments"
+                f"frames (first: frame {first_frame + unsolved[0]}); their forces are its last "
+                "iterate, the reserves take what they leave of the moments"
             )
     joints = [names[j] for j in spanned]
     peaks = np.nanmax(np.abs(reserves[:, spanned]), axis=0) if known.any() else []

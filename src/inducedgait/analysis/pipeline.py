@@ -21,7 +21,7 @@ from ..core.muscles import AUTO
 from ..core.options import DEFAULTS, HalfCycle, Options, numpydoc_parameters
 from ..core.power import joint_power, reaction_power, segment_power
 from ..core.rigid import FOOT_ERROR, FOOT_WEIGHT, MOVED_WARNING, OTHER_ERROR
-from ..errors import InputError
+from ..errors import InputError, SolveError
 from ..results.dataset import analysis_dataset, inverse_dataset, with_uncertainty
 from ..results.muscles import with_muscles
 from ..results.stances import partial_stance_notes
@@ -209,7 +209,9 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
         analysed = analysed & other.measured
         # Where it has no frame of its own, the note above says so.
         state = np.where(known, other.state, "swing")
-        said = describe_states(other.trial.time, state, other.trial.side or "other")
+        said = describe_states(
+            other.trial.time, state, other.trial.side or "other", other.trial.first_frame
+        )
         if said:
             notes.append(f"the other leg: {said}")
     # 4. The sources: gravity, velocity, the joint moments, the other leg, the muscles.
@@ -240,9 +242,26 @@ def run(trial: TrialLike, options: Options) -> xr.Dataset:
 
     def solved(body, held, active, rolling, extra=None):
         more = parts if extra is None else {**parts, **extra}
-        induced = induced_accelerations(
-            body, k.com, k.omega, k.joint_position, held, active, moments, external, more, rolling
-        )
+        try:
+            induced = induced_accelerations(
+                body,
+                k.com,
+                k.omega,
+                k.joint_position,
+                held,
+                active,
+                moments,
+                external,
+                more,
+                rolling,
+            )
+        except SolveError as error:  # the frame as the file numbers it, and its time
+            i = error.frame
+            raise SolveError(
+                error.message if i is None else f"{error.message} at {leg.trial.time[i]:.6g} s",
+                file=leg.trial.source,
+                frame=None if i is None else leg.trial.first_frame + i,
+            ) from None
         power = segment_power(
             body.mass,
             body.inertia,

@@ -245,7 +245,8 @@ def read_c3d_lab(
     notes = [*c3d.get("notes", []), *label_notes, unit_note]
     if first_frame:
         notes.append(
-            f"times on the file's clock: its first frame ({first_frame}) is at {start:.6g} s"
+            f"times on the file's clock: its first frame, number {first_frame + 1} (the "
+            f"header's, counted from 1 as capture software shows it), is at {start:.6g} s"
         )
     body_mass, height, subject_notes = _subject(parameters)
     events, event_notes = _events(parameters)
@@ -261,6 +262,7 @@ def read_c3d_lab(
         events=events,
         lab_moments=lab_moments,
         descriptions=tuple(_point_descriptions(parameters, len(labels))),
+        frame_offset=first_frame + 1,  # frame numbers in messages are the file's
     )
     plates, plate_notes = _plates(c3d, name, scale, plate_error, start)
     return markers, plates, plate_notes

@@ -209,7 +209,9 @@ class LabMarkers:
     notes : tuple of str
         What the reader did (units converted, …).
     frame_offset : int
-        The file's index of the first frame here (after trimming).
+        The file's number of the first frame here (after trimming), for messages: a C3D's
+        frame number as its header and the capture software count them (from 1), a TRC's
+        ``Frame#``; 0 where the file numbers none.
     body_mass : float, optional
         The subject's mass, from the file's subject parameters. Units: kg.
     height : float, optional
@@ -1268,6 +1270,7 @@ def lab_trial(
     return replace(
         trial,
         side=side,
+        first_frame=offset + int(rows[0]),
         notes=(*markers.notes, *notes, *gap_notes, *trial.notes),
         contact_state=None if load is None else load.state,
         body_mass=markers.body_mass,

@@ -181,7 +181,11 @@ def read_trc(path: str | os.PathLike[str]) -> LabMarkers:
     if len(rows) < 2:
         raise InputError(f"TRC has {len(rows)} frame(s); a trial needs more", file=name)
     data = np.array(rows)
-    time, time_note = _trc_time(data[:, 1], rate, name)
+    # Frame numbers in messages are the file's Frame# where it counts them one by one.
+    numbers = data[:, 0]
+    counted = np.isfinite(numbers).all() and (np.diff(numbers) == 1).all() and numbers[0] >= 0
+    first = int(numbers[0]) if counted and numbers[0] == int(numbers[0]) else 0
+    time, time_note = _trc_time(data[:, 1], rate, name, first)
     labels = tuple(slots.values())
     positions = data[:, 2:].reshape(len(rows), -1, 3)[:, list(slots)] * TRC_UNITS[unit.lower()]
     notes = [
@@ -200,6 +204,7 @@ def read_trc(path: str | os.PathLike[str]) -> LabMarkers:
         positions=np.ascontiguousarray(positions),
         source=name,
         notes=tuple(notes),
+        frame_offset=first,
     )
 
 
@@ -294,11 +299,12 @@ def _header_count(header: dict[str, str], key: str, name: str) -> int:
     return int(value)
 
 
-def _trc_time(column: np.ndarray, rate: float, name: str) -> tuple[np.ndarray, str]:
-    """Frame times at DataRate, and a note if the file's times were rounded."""
+def _trc_time(column: np.ndarray, rate: float, name: str, first: int = 0) -> tuple[np.ndarray, str]:
+    """Frame times at DataRate, and a note if the file's times were rounded (``first``: the
+    file's number of the first frame, for messages)."""
     if not np.isfinite(column).all():
         i_frame = int(np.argmax(~np.isfinite(column)))
-        raise InputError("TRC Time is empty or not finite", file=name, frame=i_frame)
+        raise InputError("TRC Time is empty or not finite", file=name, frame=first + i_frame)
     rebuilt = column[0] + np.arange(len(column)) / rate
     off = np.abs(column - rebuilt)
     if off.max() > 0.25 / rate:
@@ -307,7 +313,7 @@ def _trc_time(column: np.ndarray, rate: float, name: str) -> tuple[np.ndarray, s
             f"TRC Time {column[i_frame]:.6g} s is not at DataRate {rate:g} Hz (expected "
             f"{rebuilt[i_frame]:.6g} s): a dropped frame?",
             file=name,
-            frame=i_frame,
+            frame=first + i_frame,
         )
     if off.max() > 1e-9:
         return rebuilt, (

@@ -265,6 +265,7 @@ def trial_from_frame(
         source=source,
         notes=(*notes, *gaps.notes),
         extra=extra,
+        first_frame=first + gaps.keep.start,
     )
 
 

@@ -73,6 +73,10 @@ class Trial:
         ``thigh``, ``hat`` -> shape (n_frames,)), where the reader had 3-D points: what tells a
         segment that turns out of the sagittal plane (its projection shortens) from a marker
         error (its 3-D length changes too). Units: m.
+    first_frame : int
+        The file's number of the first frame here, for messages: a C3D's frame number as its
+        header and the capture software count them, a TRC's ``Frame#``, a table's data row
+        (from 0); frame ``first_frame + i`` is ``time[i]``.
 
     Examples
     --------
@@ -100,6 +104,7 @@ class Trial:
     ground_force: np.ndarray | None = None
     other_foot: dict[str, np.ndarray] | None = None
     lengths_3d: dict[str, np.ndarray] | None = None
+    first_frame: int = 0
 
     @property
     def n_frames(self) -> int:
