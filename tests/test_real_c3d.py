@@ -371,3 +371,22 @@ def test_each_side_of_one_file_gets_the_others_load_over_its_own_frames():
     other = np.asarray(result.other_contact_state.values)
     assert_array_equal(result.analysed.values[other == "unmeasured"], False)
     assert result.analysed.values[other == "swing"].any()
+
+
+def test_a_singular_frame_is_named_as_the_file_numbers_it(path, monkeypatch):
+    # The solve's frame i of the analysed interval is the file's frame first_frame + i, at
+    # time[i]: the message names the file, that frame and its time.
+    import inducedgait.analysis.pipeline as pipeline
+    from inducedgait.errors import SolveError
+
+    def singular(*args, **kwargs):
+        raise SolveError("singular equations of motion (degenerate posture?)", frame=7)
+
+    monkeypatch.setattr(pipeline, "induced_accelerations", singular)
+    with pytest.raises(SolveError) as caught:
+        analyze(path, side="right")
+    error = caught.value
+    seconds = float(str(error).split(" at ")[-1].removesuffix(" s"))
+    assert error.file == str(path)
+    assert error.frame == round(seconds * 100) + 1  # 100 Hz, the header counts from 1
+    assert error.frame > 342 + 7  # the analysed interval starts after the file's first frame

@@ -463,8 +463,9 @@ def monte_carlo(
             frame = frames.start + error.frame // n_samples
             raise SolveError(
                 f"singular equations in version {error.frame % n_samples} of the trial "
-                "(--uncertainty)",
-                frame=frame,
+                f"(--uncertainty) at {trial.time[frame]:.6g} s",
+                file=trial.source,
+                frame=trial.first_frame + frame,  # as the file numbers it
             ) from None
         velocity = _stacked(k.com_velocity, frames) + np.array([belt, 0.0])
         p_linear, p_angular = segment_power(
