@@ -306,7 +306,7 @@ def checks_words(result, other=None):
 
 
 def test_a_force_miss_without_the_other_leg_names_the_cause_and_the_fix(one_leg, walk):
-    from inducedgait.report.answer import has_other_leg
+    from inducedgait.plots.style import hat_unsupported
 
     checks = validation_summary(one_leg)
     missed = checks[
@@ -315,7 +315,7 @@ def test_a_force_miss_without_the_other_leg_names_the_cause_and_the_fix(one_leg,
         & checks["check"].isin(["grf_x", "grf_y"])
     ]
     assert not missed.empty  # the demo's walk without its other leg misses the force check
-    assert not has_other_leg(one_leg) and has_other_leg(walk[0])
+    assert hat_unsupported(one_leg) and not hat_unsupported(walk[0])
     words = checks_words(one_leg)
     assert "Likely cause here: no other leg was given" in words
     for fix in ("--contralateral OTHER.csv", "other-side", "half-cycle"):

@@ -21,14 +21,13 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..plots.style import SIDE_COLORS, source_label
+from ..plots.style import SIDE_COLORS, hat_unsupported, source_label
 from ..results.validation import LIMITS, WINDOWS
 from .summary import _stances_text, readable
 
 __all__ = [
     "answer_section",
     "answer_sources",
-    "has_other_leg",
     "leg_name",
     "scaling_warnings",
     "sign_run",
@@ -288,30 +287,6 @@ _CONTRALATERAL_FIX = (
 )
 
 
-def has_other_leg(result: xr.Dataset) -> bool:
-    """Whether the analysis carries the other leg's load on the HAT.
-
-    Parameters
-    ----------
-    result : xarray.Dataset
-        From :func:`~inducedgait.analyze`.
-
-    Returns
-    -------
-    bool
-        True with a ``contralateral`` source or the bilateral model.
-
-    Examples
-    --------
-    >>> import inducedgait
-    >>> has_other_leg(inducedgait.analyze(inducedgait.example_trial(), body_mass=70.0))
-    False
-    """
-    return "contralateral" in result.source.values or (
-        result.attrs.get("model_kind") == "bilateral"
-    )
-
-
 def _other_foot(other: xr.Dataset | None, side: str, times: Sequence[float]) -> str:
     """Where the other foot is at the misses' times, where the other leg's analysis says."""
     if other is None or "contact_state" not in other:
@@ -331,7 +306,7 @@ def _force_cause(
     result: xr.Dataset, missed: pd.DataFrame, other: xr.Dataset | None, other_side: str
 ) -> str:
     """The likely cause and the fix of force misses where no other leg loads the HAT."""
-    if has_other_leg(result) or missed.empty:
+    if not hat_unsupported(result) or missed.empty:
         return ""
     shares = []
     for row in missed.itertuples():
